@@ -4,5 +4,6 @@
 //! reconnection), so everything above it is the same for real and emulated devices.
 #![deny(missing_docs)]
 
+pub mod learn;
 pub mod link;
 pub mod session;

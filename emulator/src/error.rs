@@ -34,6 +34,14 @@ pub enum EmuError {
         /// The value given.
         volts: f64,
     },
+    /// A port the board's MCU does not have (the ATmega328P has ports B, C and D only).
+    #[error("port {port} does not exist on the {mcu}")]
+    NoSuchPort {
+        /// The MCU asked.
+        mcu: &'static str,
+        /// Port letter asked for.
+        port: char,
+    },
     /// A baud rate of zero for the outside party of the UART.
     #[error("baud rate 0 is not a rate; give the outside party's real baud (for example 115200)")]
     ZeroBaud,

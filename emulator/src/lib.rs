@@ -6,11 +6,14 @@
 #![deny(missing_docs)]
 
 pub mod avr;
+pub mod board;
 pub mod budget;
 pub mod error;
 pub mod image;
 pub mod opcode_table;
 pub mod pic14;
+pub mod rng;
 pub mod scheduler;
+pub mod world;
 
 pub use error::EmuError;

@@ -1,0 +1,105 @@
+//! Learners on the host: one small interface ([`Learner`]: select an action, learn from a transition,
+//! save / load), many algorithms behind it, each taking its parameters from the experiment file.
+//!
+//! Tabular learners see discrete states (`0..states`); turning a robot's observation into a state is
+//! the task's job, not the learner's. Every learner owns its own seeded [`Rng`], and its saved state
+//! includes that generator, so a run resumed from a checkpoint continues exactly as an unbroken one.
+
+pub mod q;
+pub mod schedule;
+pub mod table;
+
+pub use schedule::Schedule;
+pub use table::QTable;
+pub use tether_emulator::rng::Rng;
+
+/// One step of experience.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transition {
+    /// State the action was taken in.
+    pub state: usize,
+    /// Action taken.
+    pub action: usize,
+    /// Reward received.
+    pub reward: f64,
+    /// State reached.
+    pub next_state: usize,
+    /// The episode ended in `next_state` (a terminal state: no bootstrapping from it).
+    pub terminal: bool,
+}
+
+/// The interface every host-side learner implements.
+pub trait Learner: Send + std::fmt::Debug {
+    /// A short name for logs and run directories (`q-learning`, `compact-q`).
+    fn name(&self) -> &'static str;
+    /// Number of states and actions the learner was built for.
+    fn shape(&self) -> (usize, usize);
+    /// The action to take in `state` while learning (exploring as the learner's policy says).
+    fn select(&mut self, state: usize) -> Result<usize, LearnError>;
+    /// The action the learned policy takes in `state` (exploiting, no exploration).
+    fn greedy(&self, state: usize) -> Result<usize, LearnError>;
+    /// Learn from one transition.
+    fn learn(&mut self, t: &Transition) -> Result<(), LearnError>;
+    /// The episode ended (learners that update backwards from an episode's end do it here).
+    fn end_episode(&mut self) -> Result<(), LearnError> {
+        Ok(())
+    }
+    /// Everything needed to continue later: values, counters, the generator's state.
+    fn save(&self) -> Result<serde_json::Value, LearnError>;
+    /// Continue from what [`Learner::save`] wrote; a save of another learner or shape is an error.
+    fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError>;
+    /// The values as a states x actions table, for heat maps and reports (None for learners without
+    /// one, such as a network).
+    fn table(&self) -> Option<QTable>;
+}
+
+/// What a learner refuses.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LearnError {
+    /// A state outside `0..states`.
+    #[error("state {state} is out of range: the learner has states 0..{states}")]
+    BadState {
+        /// State given.
+        state: usize,
+        /// Number of states.
+        states: usize,
+    },
+    /// An action outside `0..actions`.
+    #[error("action {action} is out of range: the learner has actions 0..{actions}")]
+    BadAction {
+        /// Action given.
+        action: usize,
+        /// Number of actions.
+        actions: usize,
+    },
+    /// A parameter outside what the algorithm can use.
+    #[error("parameter {name} = {value} is invalid: {why}")]
+    BadParameter {
+        /// The parameter's name as in the experiment file.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The valid range and why.
+        why: &'static str,
+    },
+    /// A saved learner that does not fit this one (another algorithm, another shape, a damaged file).
+    #[error("cannot load the saved {learner}: {reason}")]
+    BadSave {
+        /// This learner's name.
+        learner: &'static str,
+        /// What did not fit.
+        reason: String,
+    },
+}
+
+/// Check that `state` and `action` fit a `(states, actions)` shape.
+pub fn check_bounds(shape: (usize, usize), state: usize, action: Option<usize>) -> Result<(), LearnError> {
+    if state >= shape.0 {
+        return Err(LearnError::BadState { state, states: shape.0 });
+    }
+    match action {
+        Some(action) if action >= shape.1 => Err(LearnError::BadAction { action, actions: shape.1 }),
+        _ => Ok(()),
+    }
+}

@@ -1,0 +1,78 @@
+//! The direct interface: a world stepped by a learner's action, with no MCU in between.
+
+/// What a world shows after a reset or a step.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Observation {
+    /// A discrete state index in `0..Env::state_count()` (grid worlds, the Gymnasium toy tasks).
+    Discrete(usize),
+    /// Raw sensor readings (for example IR voltages, servo angles), which a task discretises.
+    Sensors(Vec<f64>),
+}
+
+impl Observation {
+    /// The discrete index, if the observation is one.
+    pub fn discrete(&self) -> Option<usize> {
+        match self {
+            Observation::Discrete(s) => Some(*s),
+            Observation::Sensors(_) => None,
+        }
+    }
+}
+
+/// The result of one step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Step {
+    /// What the world shows now.
+    pub observation: Observation,
+    /// The reward for the step.
+    pub reward: f64,
+    /// The episode ended in a terminal state (a goal, a hole); the next step needs a reset.
+    pub terminated: bool,
+    /// The episode was cut by a time limit, not by the world.
+    pub truncated: bool,
+}
+
+/// A world driven directly by a learner.
+pub trait Env: Send + std::fmt::Debug {
+    /// A short name for logs and run directories (`frozen-lake-4x4`).
+    fn name(&self) -> &'static str;
+    /// Number of actions; actions are `0..action_count()`.
+    fn action_count(&self) -> usize;
+    /// Number of discrete states, for worlds whose observations are [`Observation::Discrete`].
+    fn state_count(&self) -> Option<usize>;
+    /// Start a new episode. The world's randomness continues its own seeded sequence, so a run of
+    /// many episodes is reproducible from the seed it was built with.
+    fn reset(&mut self) -> Observation;
+    /// Apply `action` (out-of-range actions are an error, never a panic) and advance one step.
+    fn step(&mut self, action: usize) -> Result<Step, EnvError>;
+}
+
+/// What a direct world refuses.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum EnvError {
+    /// An action outside `0..action_count()`.
+    #[error("action {action} is out of range: {env} has actions 0..{count}")]
+    BadAction {
+        /// The world.
+        env: &'static str,
+        /// Action given.
+        action: usize,
+        /// Number of actions.
+        count: usize,
+    },
+    /// A step after the episode ended without a reset in between.
+    #[error("{env}: the episode has ended; call reset before stepping again")]
+    EpisodeOver {
+        /// The world.
+        env: &'static str,
+    },
+    /// A world configuration that cannot be built.
+    #[error("{env}: {reason}")]
+    BadConfig {
+        /// The world.
+        env: &'static str,
+        /// What is wrong and what to do.
+        reason: String,
+    },
+}
