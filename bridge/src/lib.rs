@@ -6,4 +6,5 @@
 
 pub mod learn;
 pub mod link;
+pub mod onboard;
 pub mod session;
