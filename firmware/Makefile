@@ -5,7 +5,7 @@
 #   make -C firmware test     the C protocol library's host tests
 # AVR programs need avr-gcc; PIC C programs need the cached sdcc pic14 (tools/build-sdcc-pic14.sh).
 AVR_PROGRAMS := io-server io-server-firmata
-PIC_PROGRAMS := pic14/hello
+PIC_PROGRAMS := pic14/hello pic14/table1
 PROGRAMS     := $(AVR_PROGRAMS) $(PIC_PROGRAMS)
 
 .PHONY: all check size test $(PROGRAMS)

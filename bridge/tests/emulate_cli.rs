@@ -200,6 +200,18 @@ fn pic16f877_sdcc_hello_stops_at_a_map_symbol() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("no label named done"));
 }
 
+/// The paper's Table 1 program (firmware/pic14/table1): the PIC measures its own float and integer
+/// operations with TMR1 and prints the cycles; tether must print what gpsim printed (table1.expected).
+#[test]
+fn pic16f877_table1_measures_what_gpsim_measured() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../firmware/pic14/table1");
+    let hex = dir.join("table1.hex");
+    let out = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "_done"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let expected = std::fs::read(dir.join("table1.expected")).unwrap();
+    assert_eq!(String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&expected));
+}
+
 /// The Firmata image's analog reports (0xE0 | pin, 7-bit LSB, 7-bit MSB) of A0 in `out`.
 fn a0_reports(out: &[u8]) -> Vec<u16> {
     out.windows(3)
