@@ -347,3 +347,27 @@ fn a_paced_host_sends_one_frame_a_period() {
     let cycles = r["cycles"].as_u64().unwrap();
     assert!((176_000..182_000).contains(&cycles), "{cycles}");
 }
+
+/// A PIC16F877 image from sdcc + gplink (firmware/pic14/table1): program words from the HEX, RAM per bank
+/// from the map beside it, and `--run`'s hardware-stack peak; the limits work in words.
+#[test]
+fn pic16f877_image_report_with_the_hardware_stack() {
+    let hex = Path::new(env!("CARGO_MANIFEST_DIR")).join("../firmware/pic14/table1/table1.hex");
+    let hex = hex.to_str().unwrap();
+    let text = ok(&budget(&["--mcu", "pic16f877", hex, "--run", "--until-symbol", "_done"]));
+    // The words the map's code sections take (checked by hand against table1.map's Section Info).
+    assert!(text.starts_with("Program uses 5,737 words (70%) of program memory. Maximum is 8,192 words."), "{text}");
+    assert!(text.contains("Data uses 282 bytes (76%) of RAM, leaving 86 bytes."), "{text}");
+    assert!(text.contains("hardware stack: peak 3 of 8 levels (5 never used)"), "{text}");
+    assert!(text.contains("ended by --until-symbol reached"), "{text}");
+    let j = json(&budget(&["--mcu", "pic16f877", hex, "--json", "--run", "--seconds", "0.1"]));
+    assert_eq!(j["static"]["program_words"]["used"], 5737);
+    assert_eq!(j["run"]["stack"]["overflows"], 0);
+    let over = budget(&["--mcu", "pic16f877", hex, "--max-flash", "50%", "--max-ram", "90%"]);
+    assert_eq!(over.status.code(), Some(OVER_BUDGET));
+    assert!(stderr(&over).contains("1,641 words more than the 4,096 words allowed"), "{}", stderr(&over));
+    let bad_pin = budget(&["--mcu", "pic16f877", hex, "--run", "--step-pin", "PB4"]);
+    assert!(stderr(&bad_pin).contains("write it like RB4"));
+    let bad_symbol = budget(&["--mcu", "pic16f877", hex, "--run", "--until-symbol", "done"]);
+    assert!(stderr(&bad_symbol).contains("no label named done (C functions are `_name`)"), "{}", stderr(&bad_symbol));
+}

@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use tether_emulator::budget::runtime::{self, RunConfig, StepMark};
 use tether_emulator::budget::{Mcu, Overage, Percent, Resource, StaticReport};
 use tether_emulator::image::{AddressSpace, Image, MemoryLimits};
-use tether_emulator::avr::peripherals::gpio::Port;
 
 mod args;
+mod pic;
 mod plan;
 mod print;
 
@@ -34,6 +34,18 @@ pub const EXIT_OVER_BUDGET: i32 = 3;
 /// what the stack and heap share. Below it come the largest functions and objects (--top) with their
 /// sections: .text (code and PROGMEM tables), .data, .bss, .eeprom. An Intel HEX file carries no
 /// sections: only flash is reported, and the report says why; use the ELF file.
+///
+/// PIC16F877 (--mcu pic16f877, a gplink HEX with its .map beside it, as sdcc + gputils write them):
+///
+///     Program uses 5,737 words (70%) of program memory. Maximum is 8,192 words.
+///     Data uses 282 bytes (76%) of RAM, leaving 86 bytes. Maximum is 368 bytes.
+///
+/// Program words are those the HEX file (or the map's code sections) occupy below the ID locations; RAM is
+/// the map's data sections in the general-purpose banks, shown per bank (no object may cross one). sdcc
+/// gives locals a static home, so that is all the RAM the program needs; the return stack is the chip's
+/// 8-level hardware stack, whose peak --run reports (an overflow wraps on silicon and loses a return
+/// address; the report says how many calls did). --until-symbol takes a map label such as _done;
+/// --step-pin a pin such as RB4; times are in instruction cycles (clock / 4, 1 us at 4 MHz).
 ///
 /// RUN-TIME REPORT (--run). The image runs in the emulator for --seconds of emulated time (or until
 /// `cli; sleep` or --until-symbol), and the report adds:
@@ -76,7 +88,8 @@ pub struct Cmd {
     /// The firmware image: an ELF file from avr-gcc (sections and symbols) or Intel HEX (flash only).
     #[arg(value_name = "IMAGE", required = true)]
     image: Option<PathBuf>,
-    /// The microcontroller the image is for (image reports: atmega328p).
+    /// The microcontroller the image is for: atmega328p (ELF or HEX) or pic16f877 (gplink HEX, with the
+    /// .map beside it for RAM and sections).
     #[arg(long, default_value = "atmega328p")]
     mcu: String,
     /// How many of the largest symbols to list.
@@ -107,9 +120,10 @@ pub struct Cmd {
     /// With --run: stop when the PC reaches this function or label (ELF only).
     #[arg(long, value_name = "NAME", requires = "run")]
     until_symbol: Option<String>,
-    /// With --run: the step-marker pin (PB5 is the Uno's LED, pin 13), high while a control step runs.
-    #[arg(long, value_name = "PIN", value_parser = args::parse_pin, requires = "run")]
-    step_pin: Option<(Port, u8)>,
+    /// With --run: the step-marker pin, high while a control step runs (PB5 is the Uno's LED, pin 13; on
+    /// the PIC16F877 write it like RB4).
+    #[arg(long, value_name = "PIN", requires = "run")]
+    step_pin: Option<String>,
     /// With --step-pin: how the firmware marks steps: pulse (high while the step's work runs) or toggle
     /// (flipped once per step; a step is then edge to edge, work and wait).
     #[arg(long, default_value = "pulse", value_name = "MARK", value_parser = args::parse_mark)]
@@ -117,9 +131,9 @@ pub struct Cmd {
     /// With --step-pin: the control period, as 200ms, 0.2s, 500us or 3200000cycles.
     #[arg(long, value_name = "TIME", requires = "step_pin")]
     period: Option<args::Period>,
-    /// With --run: the clock in Hz.
-    #[arg(long, default_value_t = 16_000_000, value_name = "HZ")]
-    clock: u64,
+    /// With --run: the clock in Hz (default 16 MHz for the ATmega328P, 4 MHz for the PIC16F877).
+    #[arg(long, value_name = "HZ")]
+    clock: Option<u64>,
     /// With --run: a scripted host: send this file's bytes to the firmware's RXD (frames, commands).
     #[arg(long, value_name = "FILE", requires = "run")]
     uart_input: Option<PathBuf>,
@@ -146,8 +160,11 @@ impl Cmd {
         }
         let Some(path) = &self.image else { bail!("give an IMAGE (or `tether budget plan ...`)") };
         let Some(mcu) = Mcu::from_name(&self.mcu) else {
-            bail!("unknown --mcu {}: use atmega328p (or pic16f877 with `tether budget plan`)", self.mcu)
+            bail!("unknown --mcu {}: use atmega328p or pic16f877", self.mcu)
         };
+        if mcu == Mcu::Pic16f877 {
+            return pic::run(&self, path);
+        }
         let report = StaticReport::from_file(path, mcu, self.top)
             .with_context(|| format!("reading {}", path.display()))?;
         let run = if self.run { Some(self.run_image(path, &report)?) } else { None };
@@ -165,7 +182,7 @@ impl Cmd {
         } else {
             print::static_report(&mut out, &report)?;
             if let Some(run) = &run {
-                print::run_report(&mut out, run, self.clock)?;
+                print::run_report(&mut out, run, self.avr_clock())?;
             }
         }
         out.flush()?;
@@ -195,20 +212,29 @@ impl Cmd {
                 None => bail!("{} has no symbol named {name}", path.display()),
             },
         };
+        let clock = self.avr_clock();
+        let step_pin = match &self.step_pin {
+            None => None,
+            Some(text) => Some(args::parse_pin(text).map_err(anyhow::Error::msg)?),
+        };
         let config = RunConfig {
-            clock_hz: self.clock,
+            clock_hz: clock,
             seconds: self.seconds,
             until_pc_bytes,
-            step_pin: self.step_pin,
+            step_pin,
             step_mark: self.step_mark,
-            period_cycles: self.period.map(|p| p.cycles(self.clock)),
+            period_cycles: self.period.map(|p| p.cycles(clock)),
             batch_cycles: self.batch,
             uart_input: self.read_uart_input()?,
-            uart_input_at: self.uart_input_at.cycles(self.clock),
+            uart_input_at: self.uart_input_at.cycles(clock),
             uart_input_baud: self.uart_input_baud,
-            uart_input_every: self.uart_input_every.map(|p| p.cycles(self.clock)),
+            uart_input_every: self.uart_input_every.map(|p| p.cycles(clock)),
         };
         Ok(runtime::run(&image, end_of_globals, &config)?)
+    }
+
+    fn avr_clock(&self) -> u64 {
+        self.clock.unwrap_or(tether_emulator::avr::board::DEFAULT_CLOCK_HZ)
     }
 
     fn read_uart_input(&self) -> Result<Vec<u8>> {

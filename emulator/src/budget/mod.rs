@@ -8,12 +8,15 @@
 
 pub mod limits;
 pub mod mcu;
+pub mod pic_report;
+pub mod pic_runtime;
 pub mod planner;
 pub mod runtime;
 pub mod static_report;
 
 pub use limits::{Overage, Percent, Resource};
 pub use mcu::{MemoryMap, Mcu, RamRegion};
+pub use pic_report::PicReport;
 pub use planner::{Cell, Plan, Shape};
 pub use runtime::{RunConfig, RunReport};
 pub use static_report::{StaticReport, Usage};
@@ -44,8 +47,8 @@ pub enum BudgetError {
     /// The ELF file's section headers could not be read (the loader read its program headers).
     #[error("malformed ELF section headers: {0}")]
     Sections(#[from] object::read::Error),
-    /// Reports on images for this MCU are not built yet (the planner knows it).
-    #[error("image reports for {mcu} are not built yet (only atmega328p); `tether budget plan --mcu {mcu}` works")]
+    /// [`StaticReport`] was asked for a non-AVR MCU ([`PicReport`] reads PIC images).
+    #[error("StaticReport reads AVR images only; for {mcu} images use budget::PicReport (`tether budget --mcu {mcu}`)")]
     UnsupportedMcu {
         /// The MCU asked for.
         mcu: &'static str,

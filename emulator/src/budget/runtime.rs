@@ -39,14 +39,14 @@ pub const PAINT: u8 = 0xC5;
 /// Step lengths kept for percentiles; steps past this still count and update min / max.
 pub const MAX_STEP_SAMPLES: usize = 1 << 20;
 /// Bits a UART byte takes on the wire with 8N1 framing (start, 8 data, stop).
-const BITS_PER_BYTE_8N1: f64 = 10.0;
+pub(super) const BITS_PER_BYTE_8N1: f64 = 10.0;
 /// Bytes of the host script handed to the board at a time, and the backlog below which the next slice
 /// goes: small enough that the board's input queue never refuses one.
 const UART_INPUT_SLICE: usize = 4096;
 /// The byte that ends every frame of tether's protocol (COBS-encoded, so it occurs nowhere else).
 const FRAME_DELIMITER: u8 = 0x00;
 /// The window the busiest UART stretch is measured over: a tenth of a second.
-const UART_WINDOWS_PER_SECOND: u64 = 10;
+pub(super) const UART_WINDOWS_PER_SECOND: u64 = 10;
 
 /// What to run and what to watch.
 #[derive(Debug, Clone, PartialEq)]
@@ -156,7 +156,7 @@ pub struct CycleStats {
 }
 
 impl CycleStats {
-    fn of(values: &mut [u64], count: u64, min: u64, max: u64) -> Option<Self> {
+    pub(super) fn of(values: &mut [u64], count: u64, min: u64, max: u64) -> Option<Self> {
         if values.is_empty() {
             return None;
         }
@@ -332,7 +332,7 @@ pub fn run(image: &Image, end_of_globals: u32, config: &RunConfig) -> Result<Run
     })
 }
 
-fn percent(part: u64, whole: u64) -> f64 {
+pub(super) fn percent(part: u64, whole: u64) -> f64 {
     if whole == 0 { 0.0 } else { part as f64 * 100.0 / whole as f64 }
 }
 
@@ -359,26 +359,26 @@ fn stack_report(sram: &[u8], paint_from: u32, end_of_globals: u32, min_sp: u16, 
 
 /// The scripted host: which bytes are due, and how many went.
 #[derive(Debug)]
-struct HostScript<'a> {
+pub(super) struct HostScript<'a> {
     bytes: &'a [u8],
-    fed: usize,
+    pub(super) fed: usize,
     next: u64,
     every: Option<u64>,
 }
 
 impl<'a> HostScript<'a> {
     fn new(config: &'a RunConfig) -> Self {
-        Self {
-            bytes: &config.uart_input,
-            fed: 0,
-            next: config.uart_input_at,
-            every: config.uart_input_every.filter(|&e| e > 0),
-        }
+        Self::from_parts(&config.uart_input, config.uart_input_at, config.uart_input_every)
+    }
+
+    /// `bytes` from cycle `at` on, all at once or one frame `every` cycles.
+    pub(super) fn from_parts(bytes: &'a [u8], at: u64, every: Option<u64>) -> Self {
+        Self { bytes, fed: 0, next: at, every: every.filter(|&e| e > 0) }
     }
 
     /// The bytes to hand the board now, if any: paced, one frame when its time has come; unpaced, a
     /// slice whenever the board's backlog is short.
-    fn due(&mut self, now: u64, pending: usize) -> Option<&'a [u8]> {
+    pub(super) fn due(&mut self, now: u64, pending: usize) -> Option<&'a [u8]> {
         if now < self.next || self.fed >= self.bytes.len() || pending >= UART_INPUT_SLICE {
             return None;
         }
@@ -400,8 +400,8 @@ impl<'a> HostScript<'a> {
 
 /// Edges of the step-marker pin, turned into step lengths and periods.
 #[derive(Debug, Default)]
-struct StepTracker {
-    mark: StepMark,
+pub(super) struct StepTracker {
+    pub(super) mark: StepMark,
     last_edge: Option<u64>,
     last_rise: Option<u64>,
     high: bool,
@@ -417,7 +417,12 @@ struct StepTracker {
 }
 
 impl StepTracker {
-    fn edge(&mut self, cycle: u64, high: bool) {
+    /// A tracker for the `mark` convention.
+    pub(super) fn new(mark: StepMark) -> Self {
+        Self { mark, ..Self::default() }
+    }
+
+    pub(super) fn edge(&mut self, cycle: u64, high: bool) {
         if high == self.high {
             return;
         }
@@ -444,16 +449,21 @@ impl StepTracker {
     }
 
     fn report(&mut self, pin: (Port, u8), period: Option<u64>, cycles: u64) -> StepReport {
-        let step_cycles = CycleStats::of(&mut self.steps, self.step_count, self.step_min, self.step_max);
-        let period_cycles =
-            CycleStats::of(&mut self.periods, self.period_count, self.period_min, self.period_max);
         let letter = match pin.0 {
             Port::B => 'B',
             Port::C => 'C',
             Port::D => 'D',
         };
+        self.report_named(format!("P{letter}{}", pin.1), period, cycles)
+    }
+
+    /// The report, for a pin named `pin` (`PB5`, `RB4`).
+    pub(super) fn report_named(&mut self, pin: String, period: Option<u64>, cycles: u64) -> StepReport {
+        let step_cycles = CycleStats::of(&mut self.steps, self.step_count, self.step_min, self.step_max);
+        let period_cycles =
+            CycleStats::of(&mut self.periods, self.period_count, self.period_min, self.period_max);
         StepReport {
-            pin: format!("P{letter}{}", pin.1),
+            pin,
             mark: self.mark,
             worst_step_percent: period
                 .filter(|&p| p > 0)
@@ -478,15 +488,15 @@ fn keep(values: &mut Vec<u64>, count: &mut u64, min: &mut u64, max: &mut u64, v:
 
 /// UART bytes, total and per window.
 #[derive(Debug, Default)]
-struct UartTracker {
-    total: u64,
+pub(super) struct UartTracker {
+    pub(super) total: u64,
     window: u64,
     in_window: u64,
-    peak: u64,
+    pub(super) peak: u64,
 }
 
 impl UartTracker {
-    fn byte(&mut self, window: u64) {
+    pub(super) fn byte(&mut self, window: u64) {
         if window != self.window {
             self.window = window;
             self.in_window = 0;

@@ -1,5 +1,6 @@
 //! Parsers for `tether budget`'s pin and time arguments.
 use tether_emulator::avr::peripherals::gpio::Port;
+use tether_emulator::board::{Pin, PortName};
 use tether_emulator::budget::runtime::StepMark;
 
 /// A pin like `PB5` (case-insensitive): port B, C or D and a bit the ATmega328P has.
@@ -19,6 +20,27 @@ pub fn parse_pin(text: &str) -> Result<(Port, u8), String> {
         return Err(bad());
     }
     Ok((port, bit))
+}
+
+/// A PIC16F877 pin like `RB4` (case-insensitive): RA0..5, RB0..7, RC0..7, RD0..7, RE0..2.
+pub fn parse_pic_pin(text: &str) -> Result<Pin, String> {
+    let upper = text.trim().to_ascii_uppercase();
+    let bad = || format!("{text:?} is not a PIC16F877 pin: write it like RB4 (RA0..5, RB0..7, RC0..7, RD0..7, RE0..2)");
+    let rest = upper.strip_prefix('R').ok_or_else(bad)?;
+    let mut chars = rest.chars();
+    let (port, bits) = match chars.next() {
+        Some('A') => (PortName::A, 6),
+        Some('B') => (PortName::B, 8),
+        Some('C') => (PortName::C, 8),
+        Some('D') => (PortName::D, 8),
+        Some('E') => (PortName::E, 3),
+        _ => return Err(bad()),
+    };
+    let bit: u8 = chars.as_str().parse().map_err(|_| bad())?;
+    if bit >= bits {
+        return Err(bad());
+    }
+    Ok(Pin::new(port, bit))
 }
 
 /// `pulse` or `toggle`.
@@ -88,6 +110,10 @@ mod tests {
         assert!(parse_pin("PA0").is_err());
         assert!(parse_pin("PB8").is_err());
         assert!(parse_pin("13").is_err());
+        assert_eq!(parse_pic_pin("rb4"), Ok(Pin::new(PortName::B, 4)));
+        assert!(parse_pic_pin("RA6").is_err());
+        assert!(parse_pic_pin("RE3").is_err());
+        assert!(parse_pic_pin("PB4").is_err());
     }
 
     #[test]

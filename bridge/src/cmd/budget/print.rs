@@ -1,6 +1,6 @@
 //! The text form of the budget reports.
 use std::io::{self, Write};
-use tether_emulator::budget::runtime::{CycleStats, RunEnd, RunReport};
+use tether_emulator::budget::runtime::{CycleStats, RunEnd, RunReport, StepReport, UartReport};
 use tether_emulator::budget::static_report::thousands;
 use tether_emulator::budget::{StaticReport, Usage};
 use tether_emulator::image::{AddressSpace, SymbolKind};
@@ -60,17 +60,10 @@ fn row(out: &mut impl Write, name: &str, u: &Usage, parts: &str) -> io::Result<(
     writeln!(out, "{:<8} {:>8} {:>8} {:>5.1}%  {}", name, thousands(u.used), thousands(u.total), u.percent(), parts)
 }
 
-/// The run-time section.
+/// The run-time section of an ATmega328P run.
 pub fn run_report(out: &mut impl Write, r: &RunReport, clock_hz: u64) -> io::Result<()> {
-    let end = match r.end {
-        RunEnd::Time => "time limit",
-        RunEnd::SleepCli => "cli; sleep",
-        RunEnd::Symbol => "--until-symbol reached",
-    };
-    writeln!(out, "\nrun: {} cycles, {:.3} s emulated, ended by {end}", thousands(r.cycles), r.seconds)?;
     let s = &r.stack;
-    writeln!(
-        out,
+    let stack = format!(
         "stack: peak {} bytes (painted; {} sampled at {} batch ends, SP down to {:#06x}), {} bytes never touched \
          between the stack and the globals' end at {:#06x}{}",
         thousands(s.peak_bytes),
@@ -80,8 +73,56 @@ pub fn run_report(out: &mut impl Write, r: &RunReport, clock_hz: u64) -> io::Res
         thousands(s.margin_bytes),
         s.end_of_globals,
         if s.overflow { ": OVERFLOW, the stack reached the globals" } else { "" }
-    )?;
-    if let Some(st) = &r.steps {
+    );
+    run_common(
+        out,
+        &RunView {
+            end: r.end,
+            cycles: r.cycles,
+            seconds: r.seconds,
+            stack,
+            steps: r.steps.as_ref(),
+            awake_percent: r.awake_percent,
+            uart: &r.uart,
+            eeprom_writes: r.eeprom_writes,
+            watchdog_resets: r.watchdog_resets,
+        },
+        clock_hz,
+    )
+}
+
+/// What both MCUs' run reports show, with the MCU's own stack line.
+pub struct RunView<'a> {
+    /// Why the run ended.
+    pub end: RunEnd,
+    /// Cycles run.
+    pub cycles: u64,
+    /// Emulated seconds.
+    pub seconds: f64,
+    /// The stack line (RAM stack on the AVR, hardware stack on the PIC).
+    pub stack: String,
+    /// The steps, if a marker pin was given.
+    pub steps: Option<&'a StepReport>,
+    /// Share of samples awake.
+    pub awake_percent: f64,
+    /// The UART.
+    pub uart: &'a UartReport,
+    /// EEPROM writes.
+    pub eeprom_writes: u64,
+    /// Watchdog resets.
+    pub watchdog_resets: u64,
+}
+
+/// The run-time section; `cycle_hz` converts cycles to time (CPU clock, or the PIC's clock / 4).
+pub fn run_common(out: &mut impl Write, r: &RunView<'_>, clock_hz: u64) -> io::Result<()> {
+    let end = match r.end {
+        RunEnd::Time => "time limit",
+        RunEnd::SleepCli => "cli; sleep",
+        RunEnd::Symbol => "--until-symbol reached",
+    };
+    writeln!(out, "\nrun: {} cycles, {:.3} s emulated, ended by {end}", thousands(r.cycles), r.seconds)?;
+    writeln!(out, "{}", r.stack)?;
+    if let Some(st) = r.steps {
         let pin = &st.pin;
         match &st.step_cycles {
             Some(c) => writeln!(out, "steps on {pin}: {}", stats(c, "steps", clock_hz))?,
@@ -107,7 +148,7 @@ pub fn run_report(out: &mut impl Write, r: &RunReport, clock_hz: u64) -> io::Res
     } else {
         writeln!(out, "CPU: awake at {:.1}% of samples (give --step-pin for step times)", r.awake_percent)?;
     }
-    let u = &r.uart;
+    let u = r.uart;
     if u.bytes_out == 0 {
         writeln!(out, "UART: nothing sent")?;
     } else {
