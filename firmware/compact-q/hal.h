@@ -1,0 +1,60 @@
+/*
+ * hal.h - what compact-q needs from a board, implemented once per MCU
+ * (hal_pic16f877.c with sdcc, hal_atmega328p.c with avr-gcc).  The pin map
+ * of the robot on that MCU (sensor channels, motor and marker pins,
+ * thresholds) is in pins_<mcu>.h, included here.
+ *
+ * Interrupts: the UART receive interrupt puts bytes into hal_ring, the timer
+ * interrupt counts hal_ticks every HAL_TICK_MS; everything else runs in the
+ * main loop (cq_main.c).
+ */
+#ifndef CQ_HAL_H
+#define CQ_HAL_H
+
+#include <stdint.h>
+
+#if defined(__SDCC_pic14)
+#include "pins_pic16f877.h"
+#elif defined(__AVR__)
+#include "pins_atmega328p.h"
+#else
+#error "compact-q builds for the PIC16F877 (sdcc -mpic14) or the ATmega328P (avr-gcc)"
+#endif
+
+/** Timer tick: the learning cycle is counted in these. */
+#define HAL_TICK_MS 10u
+/** Receive ring (a power of two). */
+#define HAL_RING 32u
+#define HAL_RING_MASK (HAL_RING - 1u)
+
+/** Received bytes, written by the receive interrupt at hal_ring_head. */
+extern volatile uint8_t hal_ring[HAL_RING];
+/** Next slot the interrupt writes. */
+extern volatile uint8_t hal_ring_head;
+/** Next slot the main loop reads. */
+extern volatile uint8_t hal_ring_tail;
+/** Bytes lost to a full ring or a receive overrun (wraps). */
+extern volatile uint8_t hal_rx_lost;
+/** Timer ticks not yet taken by the main loop (wraps at 256: taken often). */
+extern volatile uint8_t hal_ticks;
+
+/** Clock, UART, timer, ADC, pins, interrupts on.  Motors off. */
+void hal_init(void);
+/** Sends one byte, waiting for room in the transmitter. */
+void hal_tx(uint8_t b);
+/** One conversion of ADC channel `ch`: the top 8 of its 10 bits. */
+uint8_t hal_adc8(uint8_t ch);
+/** Drives the motors for `action` (0 forward, 1 left, 2 right) or stops
+ *  them (any other value). */
+void hal_motors(uint8_t action);
+/** Toggles the step-marker pin (once per learning cycle). */
+void hal_step_toggle(void);
+/** Reads EEPROM byte `addr`. */
+uint8_t hal_ee_read(uint8_t addr);
+/** Writes EEPROM byte `addr` (waits for the previous write, then starts
+ *  this one; skipped when the byte already holds `v`, to spare wear). */
+void hal_ee_write(uint8_t addr, uint8_t v);
+/** Microseconds since reset (wraps after about 71.6 minutes). */
+uint32_t hal_time_us(void);
+
+#endif /* CQ_HAL_H */
