@@ -22,7 +22,8 @@
  *                       summed per minute)
  *   PolicySave       -> Ack once the parameters, the PRNG state and the
  *                       table are in EEPROM (about 58 writes of 4 ms on the
- *                       PIC, fewer when bytes are unchanged)
+ *                       PIC, fewer when bytes are unchanged); Error(Busy)
+ *                       if the magic byte does not read back
  *   PolicyLoad       -> Ack, table, parameters and PRNG state from EEPROM,
  *                       learning resumed; Error(OutOfRange) if none saved
  *   QTableRead       -> QTableChunk; Error(OutOfRange) if offset > 45 or
@@ -61,6 +62,7 @@
 #define E_UNDECODABLE 1u
 #define E_UNKNOWN 2u
 #define E_OUT_OF_RANGE 3u
+#define E_BUSY 4u
 #define E_TOO_LONG 5u
 /* Identity. */
 #define PROTOCOL_VERSION 1u
@@ -295,6 +297,11 @@ static void policy_save(uint8_t seq)
         hal_ee_write((uint8_t)(CQ_EE_CELLS + i), cq_q[i]);
     }
     hal_ee_write(CQ_EE_MAGIC_ADDR, CQ_EE_MAGIC);
+    /* The read waits for the last write to finish: Ack means the policy is in EEPROM. */
+    if (hal_ee_read(CQ_EE_MAGIC_ADDR) != CQ_EE_MAGIC) {
+        reply_error(seq, E_BUSY);
+        return;
+    }
     reply_ack(seq);
 }
 

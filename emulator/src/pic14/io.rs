@@ -240,6 +240,7 @@ impl Io {
         }
         self.intcon = 0;
         self.reset_registers(cycle);
+        self.usart.power_on();
         self.pcon = 0x03;
     }
 

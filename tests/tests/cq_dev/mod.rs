@@ -344,6 +344,37 @@ impl Dev {
         env.body
     }
 
+    /// Power cycle: RAM and registers lost, EEPROM kept; returns the boot Identity.
+    pub fn power_cycle(&mut self) -> Envelope {
+        let eeprom = self.eeprom();
+        match &mut self.chip {
+            Chip::Pic(b) => {
+                b.reset();
+                b.load_eeprom(&eeprom).expect("the EEPROM fits");
+            }
+            Chip::Avr(b) => {
+                b.reset();
+                b.load_eeprom(&eeprom).expect("the EEPROM fits");
+            }
+        }
+        self.decoder = HostDecoder::new();
+        self.partial.clear();
+        self.inbox.clear();
+        let id = self.wait_frame(self.mcu.cycle_hz()).expect("an Identity after the power cycle");
+        id.msg.expect("a decodable Identity")
+    }
+
+    /// Runs until the step marker has toggled `count` times in all (`keep_marks` must be set), at most
+    /// `max` cycles more; returns whether it did.
+    pub fn run_to_mark(&mut self, count: usize, max: u64) -> bool {
+        let end = self.cycles() + max;
+        while self.marks.len() < count && self.cycles() < end {
+            let until = (self.cycles() + 2_000).min(end);
+            self.run_chunk(until);
+        }
+        self.marks.len() >= count
+    }
+
     /// Reads the whole Q-table (45 cells) with QTableRead.
     pub fn read_table(&mut self, seq: u8) -> Vec<u8> {
         let mut cells = Vec::new();

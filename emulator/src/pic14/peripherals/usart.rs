@@ -120,6 +120,14 @@ impl Usart {
         self.rx_due = None;
     }
 
+    /// Power-on: as [`Usart::reset`], and the cycle counter restarts from 0, so the times kept in cycles
+    /// (the line free again, the BRG's origin) restart with it; a frame that was on the line is gone.
+    pub fn power_on(&mut self) {
+        self.reset();
+        self.line_free = 0;
+        self.brg_origin = 0;
+    }
+
     /// SPBRG written at `cycle`: the BRG restarts.
     pub fn write_spbrg(&mut self, value: u8, cycle: u64) {
         self.spbrg = value;
