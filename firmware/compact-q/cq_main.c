@@ -223,11 +223,12 @@ void cq_step(void)
         a = cq_greedy(y);
     }
     hal_motors(a);
-    hal_step_toggle();
     cq_state = y;
     cq_action = a;
     cq_have_prev = 1u;
     cq_steps++;
+    /* Last: once the marker moves, the cycle's state, action and motors are all in place. */
+    hal_step_toggle();
 }
 
 static void restart_cycle(uint8_t mode)

@@ -187,6 +187,14 @@ impl Dev {
         }
     }
 
+    /// One byte of a C global by its C name (sdcc prefixes `_`, avr-gcc does not).
+    pub fn c_global(&self, cname: &str) -> u8 {
+        match self.mcu {
+            Mcu::Pic => self.ram(&format!("_{cname}"), 0),
+            Mcu::Avr => self.ram(cname, 0),
+        }
+    }
+
     /// The EEPROM.
     pub fn eeprom(&self) -> Vec<u8> {
         match &self.chip {
