@@ -28,6 +28,11 @@ pub trait WiredWorld: Send + std::fmt::Debug {
     }
     /// The world as `Any`, for a runner that knows the concrete world and wants its details.
     fn as_any(&self) -> &dyn Any;
+    /// The world as mutable `Any`, for a runner that changes it between phases (puts a robot back at
+    /// its start); `None` for worlds that allow no such change.
+    fn as_any_mut(&mut self) -> Option<&mut dyn Any> {
+        None
+    }
 }
 
 /// A board with an optional wired world. It is itself a [`Board`]: whoever runs it (a link, a test)
@@ -92,6 +97,12 @@ impl Rig {
     /// The wired world, if any.
     pub fn world(&self) -> Option<&dyn WiredWorld> {
         self.world.as_deref()
+    }
+
+    /// The wired world, mutable (see [`WiredWorld::as_any_mut`]); its inputs to the board change at
+    /// its next tick.
+    pub fn world_mut(&mut self) -> Option<&mut (dyn WiredWorld + 'static)> {
+        self.world.as_deref_mut()
     }
 
     /// Pin edges dropped because nobody drained them from the rig.
