@@ -40,9 +40,16 @@ fn device_errors_say_what_to_do() {
     let (ok, _, err) = tether(&["identify", "--port", "/dev/tether-no-such-port"]);
     assert!(!ok);
     assert!(err.contains("no such port /dev/tether-no-such-port; ports present:"), "{err}");
-    let (ok, _, err) = tether(&["identify", "--device", "emulated:pic16f877:x.hex"]);
+    let (ok, _, err) = tether(&["identify", "--device", "emulated:stm32:x.hex"]);
     assert!(!ok);
     assert!(err.contains("no emulator for that MCU"), "{err}");
+    // The PIC runs its image: hello prints its line, then nothing answers.
+    let (ok, _, err) = tether(&["identify", "--device", "emulated:pic16f877:firmware/pic14/hello/hello.hex"]);
+    assert!(!ok);
+    assert!(err.contains("no Identity from emulated:pic16f877:") && err.contains("received "), "{err}");
+    let (ok, _, err) = tether(&["identify", "--device", "emulated:pic16f877:x.hex", "--world", "alice-moon"]);
+    assert!(!ok);
+    assert!(err.contains("no such world; the worlds are alice-x-maze, alice-h-maze"), "{err}");
     let (ok, _, err) = tether(&["identify"]);
     assert!(!ok);
     assert!(err.contains("name a device"), "{err}");

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 use tether_bridge::link::{EmulatedLink, FaultConfig, FaultyLink, Link, LinkProfile};
 use tether_bridge::session::{Report, Session, SessionConfig, SessionError};
-use tether_emulator::avr::peripherals::gpio::Port;
+use tether_emulator::board::{Pin, PortName};
 use tether_protocol::message::caps;
 use tether_protocol::{ErrorCode, LearnParams, Mcu, PROTOCOL_VERSION, PinMode, ServoValue};
 
@@ -48,13 +48,13 @@ fn every_request_io_server_implements() {
 
     s.set_pin_mode(12, PinMode::Output).expect("pin mode");
     s.digital_write(12, true).expect("write high");
-    assert!(s.link().board().pin_level(Port::B, 4).expect("PB4"));
+    assert!(s.link().board().pin_level(Pin::new(PortName::B, 4)).expect("PB4"));
     s.digital_write(12, false).expect("write low");
-    assert!(!s.link().board().pin_level(Port::B, 4).expect("PB4"));
+    assert!(!s.link().board().pin_level(Pin::new(PortName::B, 4)).expect("PB4"));
 
     s.set_pin_mode(11, PinMode::Input).expect("pin mode");
     for high in [true, false] {
-        s.link_mut().board_mut().set_pin(Port::B, 3, high).expect("PB3");
+        s.link_mut().board_mut().set_pin(Pin::new(PortName::B, 3), high).expect("PB3");
         assert_eq!(s.digital_read(11).expect("read"), high);
     }
 
@@ -80,8 +80,8 @@ fn every_request_io_server_implements() {
     assert_eq!(obs.encoders, vec![0, 0]);
     let done = s.act(2).expect("act");
     assert_eq!(done.action, 2);
-    assert!(s.link().board().pin_level(Port::D, 5).expect("PD5"), "left enable on");
-    assert!(!s.link().board().pin_level(Port::D, 7).expect("PD7"), "right backwards");
+    assert!(s.link().board().pin_level(Pin::new(PortName::D, 5)).expect("PD5"), "left enable on");
+    assert!(!s.link().board().pin_level(Pin::new(PortName::D, 7)).expect("PD7"), "right backwards");
 
     s.sampling_interval(20).expect("interval");
     s.report_analog(0, true).expect("report on");

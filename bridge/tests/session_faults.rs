@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 use tether_bridge::link::{EmulatedLink, FaultConfig, FaultCounts, FaultyLink, Link, LinkProfile, Unplug};
 use tether_bridge::session::{Session, SessionConfig, SessionError, SessionStats};
-use tether_emulator::avr::peripherals::gpio::Port;
+use tether_emulator::board::{Pin, PortName};
 
 const REQUESTS: usize = 400;
 /// ADC voltages on channels 0..4, so every analog reading names the channel it came from.
@@ -65,7 +65,7 @@ fn run(seed: u64) -> (Vec<Outcome>, SessionStats, FaultCounts, FaultCounts) {
             }
             2 => {
                 let high = i % 2 == 0;
-                s.link_mut().inner_mut().board_mut().set_pin(Port::B, 3, high).expect("PB3");
+                s.link_mut().inner_mut().board_mut().set_pin(Pin::new(PortName::B, 3), high).expect("PB3");
                 s.digital_read(11).map(|v| {
                     assert_eq!(v, high, "request {i}: D11 read back wrong");
                     u32::from(v)

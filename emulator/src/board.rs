@@ -123,6 +123,10 @@ pub trait Board: Send + std::fmt::Debug {
     fn reset(&mut self);
     /// Move the bytes the firmware transmitted, each with the cycle its stop bit ended, into `out`.
     fn drain_uart_output(&mut self, out: &mut Vec<(u64, u8)>);
+    /// Finish sending the byte the transmitter holds, now, as if its frame had ended: for a board that
+    /// stopped for good (`cli; sleep`), so its last byte is not lost. Boards whose transmitter runs on
+    /// while halted need nothing here.
+    fn flush_uart_tx(&mut self) {}
     /// Send bytes to the firmware back to back at its own baud rate, starting now.
     fn push_uart_input(&mut self, bytes: &[u8]);
     /// Bytes pushed that the receiver has not yet taken off the line.
@@ -190,6 +194,9 @@ impl Board for Atmega328p {
     }
     fn drain_uart_output(&mut self, out: &mut Vec<(u64, u8)>) {
         out.extend(self.uart_output());
+    }
+    fn flush_uart_tx(&mut self) {
+        Atmega328p::flush_uart_tx(self);
     }
     fn push_uart_input(&mut self, bytes: &[u8]) {
         Atmega328p::push_uart_input(self, bytes);

@@ -70,6 +70,15 @@ pub enum LinkError {
         /// Its ELF e_machine.
         machine: u16,
     },
+    /// An ELF was given for the PIC16F877, which tether loads from Intel HEX.
+    #[error(
+        "{path} is an ELF; the PIC16F877 takes Intel HEX from gplink (sdcc -mpic14 -p16f877, see \
+         firmware/pic14/README.md), and an AVR ELF wants emulated:atmega328p:<image>"
+    )]
+    NotPicHex {
+        /// The image.
+        path: PathBuf,
+    },
     /// The firmware of the emulated board ended its run (`cli; sleep`): nothing will answer.
     #[error("the emulated firmware stopped (cli; sleep) at cycle {cycle}")]
     FirmwareStopped {

@@ -2,12 +2,14 @@
 //!
 //! * [`TtyLink`]: a serial port (`/dev/ttyUSB0`, `/dev/ttyACM0`, `/dev/rfcomm0`) or a pseudo-terminal
 //!   (`tether emulate --pty`), opened the same way, so tests run the real serial code path.
-//! * [`EmulatedLink`]: an emulated ATmega328P in this process. Its clock is the board's cycle counter,
+//! * [`EmulatedLink`]: an emulated ATmega328P or PIC16F877 in this process, bare or wired to a robot
+//!   world (`--world alice-x-maze`). Its clock is the board's cycle counter,
 //!   which advances only while the host waits on the link, so runs are deterministic and much faster
 //!   than real time. A [`LinkProfile`] gives it the timing of a physical link (USB-CDC, FTDI, HC-05).
 //! * [`FaultyLink`]: wraps any link and drops, corrupts, duplicates and delays bytes, cuts frames and
 //!   unplugs the device, from a seeded PRNG.
 
+mod board_image;
 mod emulated;
 mod error;
 mod fault;
@@ -18,6 +20,7 @@ mod spec;
 mod tty;
 mod usb_ids;
 
+pub use board_image::{load_avr, load_board, load_pic};
 pub use emulated::EmulatedLink;
 pub use error::LinkError;
 pub use fault::{FaultConfig, FaultCounts, FaultyLink, Unplug};

@@ -15,7 +15,9 @@
 pub mod alice;
 pub mod env;
 pub mod frozen_lake;
+pub mod registry;
 pub mod rig;
 
 pub use env::{Env, EnvError, Observation, Step};
+pub use registry::{WIRED_WORLDS, wired_world};
 pub use rig::{Rig, WiredWorld};

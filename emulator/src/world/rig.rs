@@ -168,6 +168,9 @@ impl Board for Rig {
     fn drain_uart_output(&mut self, out: &mut Vec<(u64, u8)>) {
         self.board.drain_uart_output(out);
     }
+    fn flush_uart_tx(&mut self) {
+        self.board.flush_uart_tx();
+    }
     fn push_uart_input(&mut self, bytes: &[u8]) {
         self.board.push_uart_input(bytes);
     }

@@ -1,0 +1,103 @@
+//! Putting a firmware image on a new emulated board of either MCU, refusing images built for the
+//! other one.
+
+use super::LinkError;
+use std::path::Path;
+use tether_emulator::avr::Atmega328p;
+use tether_emulator::board::{Board, McuKind};
+use tether_emulator::image::pic14::parse_hex;
+use tether_emulator::image::{Image, MemoryLimits};
+use tether_emulator::pic14::Pic16f877;
+
+/// ELF's `e_machine` for Atmel AVR.
+const EM_AVR: u16 = 83;
+/// Offset of `e_machine` in an ELF header.
+const E_MACHINE_OFFSET: usize = 18;
+/// `EI_DATA` (byte 5) value of a little-endian ELF.
+const ELFDATA2LSB: u8 = 1;
+/// The largest PIC HEX file read: an 8K-word image with its EEPROM is about 40 KB of text.
+const MAX_PIC_HEX_BYTES: u64 = 1 << 20;
+
+/// A new board of `mcu` (16 MHz ATmega328P, 4 MHz PIC16F877) with `path` loaded and just reset: an
+/// ELF or Intel HEX from avr-gcc for the AVR, Intel HEX from gplink (sdcc, gpasm) for the PIC. The
+/// image's EEPROM contents, and the PIC's configuration word, are loaded with it.
+pub fn load_board(mcu: McuKind, path: &Path) -> Result<Box<dyn Board>, LinkError> {
+    match mcu {
+        McuKind::Pic16f877 => Ok(Box::new(load_pic(path)?)),
+        _ => Ok(Box::new(load_avr(path)?)),
+    }
+}
+
+/// A 16 MHz ATmega328P with `path` (ELF or HEX) loaded.
+pub fn load_avr(path: &Path) -> Result<Atmega328p, LinkError> {
+    check_elf_machine(path)?;
+    let loaded = Image::load(path, MemoryLimits::ATMEGA328P).map_err(|e| LinkError::Setup {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    })?;
+    let mut board = Atmega328p::new();
+    board.load_flash(&loaded.flash)?;
+    if let Some(eeprom) = &loaded.eeprom {
+        board.load_eeprom(eeprom)?;
+    }
+    Ok(board)
+}
+
+/// A 4 MHz PIC16F877 with the Intel HEX `path` loaded (program memory, configuration word, EEPROM).
+pub fn load_pic(path: &Path) -> Result<Pic16f877, LinkError> {
+    let setup = |reason: String| LinkError::Setup {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let size = std::fs::metadata(path)
+        .map_err(|e| setup(e.to_string()))?
+        .len();
+    if size > MAX_PIC_HEX_BYTES {
+        return Err(setup(format!(
+            "{size} bytes is too large for a PIC16F877 HEX file"
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(|e| setup(e.to_string()))?;
+    if bytes.starts_with(b"\x7fELF") {
+        return Err(LinkError::NotPicHex {
+            path: path.to_path_buf(),
+        });
+    }
+    let image = parse_hex(&bytes).map_err(|e| setup(e.to_string()))?;
+    let mut board = Pic16f877::new();
+    board.load_flash(&image.words)?;
+    if let Some(config) = image.config {
+        board.set_config(config);
+    }
+    if let Some(eeprom) = &image.eeprom {
+        board.load_eeprom(eeprom)?;
+    }
+    Ok(board)
+}
+
+/// Refuses an ELF built for another machine (an x86 or ARM build of the firmware, say). HEX files carry
+/// no machine, so they pass.
+fn check_elf_machine(path: &Path) -> Result<(), LinkError> {
+    let Ok(bytes) = std::fs::read(path) else {
+        return Ok(());
+    }; // Image::load reports a missing file
+    if bytes.get(..4) != Some(b"\x7fELF".as_slice()) {
+        return Ok(());
+    }
+    let Some(&[a, b]) = bytes.get(E_MACHINE_OFFSET..E_MACHINE_OFFSET + 2) else {
+        return Ok(());
+    };
+    let machine = if bytes.get(5) == Some(&ELFDATA2LSB) {
+        u16::from_le_bytes([a, b])
+    } else {
+        u16::from_be_bytes([a, b])
+    };
+    if machine == EM_AVR {
+        Ok(())
+    } else {
+        Err(LinkError::WrongMcu {
+            path: path.to_path_buf(),
+            machine,
+        })
+    }
+}
