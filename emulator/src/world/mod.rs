@@ -12,9 +12,12 @@
 //! A world knows pins, voltages and pulse widths, never opcodes or learners. Every world is
 //! deterministic for its seed.
 
+pub mod alice;
 pub mod env;
 pub mod frozen_lake;
+pub mod registry;
 pub mod rig;
 
 pub use env::{Env, EnvError, Observation, Step};
+pub use registry::{WIRED_WORLDS, wired_world};
 pub use rig::{Rig, WiredWorld};
