@@ -14,6 +14,7 @@
 
 pub mod env;
 pub mod frozen_lake;
+pub mod holland_maze;
 pub mod rig;
 
 pub use env::{Env, EnvError, Observation, Step};
