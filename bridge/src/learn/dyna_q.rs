@@ -362,19 +362,19 @@ impl Learner for DynaQ {
             }
             return Some(table);
         }
-        let mut sums = vec![(0.0, 0u32); self.states];
+        let mut counts = vec![0u32; self.states];
         let mut rows = vec![vec![0.0; self.actions]; self.states];
         for (key, row) in &self.values {
             let s = current(*key).min(self.states - 1);
-            sums[s].1 += 1;
-            for (a, v) in row.iter().enumerate() {
-                rows[s][a] += v;
+            counts[s] += 1;
+            for (sum, v) in rows[s].iter_mut().zip(row) {
+                *sum += v;
             }
         }
-        for (s, (_, n)) in sums.iter().enumerate() {
+        for (s, (row, n)) in rows.iter().zip(&counts).enumerate() {
             if *n > 0 {
-                for a in 0..self.actions {
-                    table.set(s, a, rows[s][a] / f64::from(*n));
+                for (a, sum) in row.iter().enumerate() {
+                    table.set(s, a, sum / f64::from(*n));
                 }
             }
         }

@@ -246,15 +246,14 @@ impl PasLearner {
         }
     }
 
-    /// The best value of a state over its allowed actions (`init` if none has one).
+    /// The best value of a state over its allowed actions.
     fn state_value(&self, key: u64) -> f64 {
+        // An untried action without an estimate counts at `init`, the value its first update would
+        // start from: a state with one punished action and an untried one is not a bad state.
         self.allowed(current(key))
             .into_iter()
-            .filter_map(|a| self.value(key, a))
-            .fold(None, |best: Option<f64>, v| {
-                Some(best.map_or(v, |b| b.max(v)))
-            })
-            .unwrap_or(self.config.init)
+            .map(|a| self.value(key, a).unwrap_or(self.config.init))
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     fn set(&mut self, key: u64, action: usize, value: f64) {

@@ -127,7 +127,7 @@ mod tests {
         s.push(6, 2);
         // Depth 2: the (3, 1) pair has dropped out.
         assert_eq!(s.pairs().collect::<Vec<_>>(), vec![(5, 0), (6, 2)]);
-        assert_eq!(s.key(7), 0x61_73_8);
+        assert_eq!(s.key(7), 0x61738);
         assert_eq!(current(s.key(7)), 7);
         assert_eq!(prefix(s.key(7), 3), 0x738);
         assert_eq!(prefix(u64::MAX, 16), u64::MAX);

@@ -11,8 +11,10 @@
 //!   percept changes after an action, or when a time-out (five seconds on the robot) passes with no
 //!   change. On the grid one tick is one cell ahead or one quarter turn; a turn lasts at least one
 //!   quarter (the paper's minimum turn duration) and goes on quarter by quarter until the percept
-//!   differs from the one it started from; AHEAD goes cell by cell the same way. AHEAD against a wall and
-//!   STOP move nothing and end at the time-out ([`MazeConfig::timeout_ticks`], default 5).
+//!   differs from the one it started from; AHEAD goes cell by cell the same way. AHEAD against a wall
+//!   moves nothing and ends at the time-out ([`MazeConfig::timeout_ticks`], default 5). STOP outputs
+//!   zero speed, but the robot's own behaviours (its pilot and collision avoidance, summed on the motor
+//!   bus) still move it; the paper adds STOP so that they can. See [`HollandMaze::pilot`].
 //! * **Reinforcement**: manual in the paper, negative at N1 and N2, positive at P, with no values given;
 //!   we use -1 and +1 (configurable) when the robot enters a site. "The robot was removed from the maze
 //!   after each reinforcement and restarted in a random orientation at S": by default every site ends
@@ -147,6 +149,11 @@ impl HollandMaze {
     /// Where one sustained action leaves the robot (no reward, no counting).
     pub fn sustain(maze: &Maze, pose: Pose, action: Action, timeout_ticks: u32) -> Pose {
         let before = maze.percept(pose);
+        let action = if action == Action::Stop {
+            Self::pilot(maze, pose)
+        } else {
+            action
+        };
         let mut now = pose;
         for _ in 0..timeout_ticks {
             now = match action {
@@ -172,6 +179,21 @@ impl HollandMaze {
             }
         }
         now
+    }
+
+    /// What the robot's own behaviours do while the learner outputs STOP (a zero vector on the motor
+    /// bus): FRANK's pilot behaviour wanders by the range sensors and the avoidance circuits push it
+    /// off walls, and the paper offers STOP exactly so that they can "move the robot sufficiently". Our
+    /// pilot goes ahead when ahead is clear, else turns towards a clear side (right first, an
+    /// assumption: a real pilot would turn to the side with the longer range), else turns right.
+    pub fn pilot(maze: &Maze, pose: Pose) -> Action {
+        let (left, ahead, right) = maze.percept(pose).sensors();
+        match (left, ahead, right) {
+            (_, false, _) => Action::Ahead,
+            (_, true, false) => Action::Right,
+            (false, true, true) => Action::Left,
+            (true, true, true) => Action::Right,
+        }
     }
 }
 

@@ -95,7 +95,7 @@ fn wrong_turns_end_at_the_negative_sites() {
 }
 
 #[test]
-fn blocked_and_stop_time_out_in_place_and_turns_last_until_the_percept_changes() {
+fn blocked_times_out_in_place_stop_lets_the_pilot_drive_and_turns_last_until_the_percept_changes() {
     let maze = Maze::maze_1();
     let s = Pose {
         col: 4,
@@ -103,17 +103,49 @@ fn blocked_and_stop_time_out_in_place_and_turns_last_until_the_percept_changes()
         heading: Heading::South,
     };
     assert_eq!(HollandMaze::sustain(&maze, s, Action::Ahead, 5), s);
-    assert_eq!(HollandMaze::sustain(&maze, s, Action::Stop, 5), s);
+    // STOP in the dead end (TRAP): the pilot turns right, to west (CORNER_PORT).
+    assert_eq!(HollandMaze::pilot(&maze, s), Action::Right);
+    assert_eq!(
+        HollandMaze::sustain(&maze, s, Action::Stop, 5).heading,
+        Heading::West
+    );
+    // STOP in the alley: the pilot drives on as AHEAD would; at a T it turns right.
+    let n = Pose {
+        heading: Heading::North,
+        ..s
+    };
+    assert_eq!(
+        HollandMaze::sustain(&maze, n, Action::Stop, 5),
+        HollandMaze::sustain(&maze, n, Action::Ahead, 5)
+    );
+    assert_eq!(
+        HollandMaze::pilot(
+            &maze,
+            Pose {
+                col: 4,
+                row: 4,
+                heading: Heading::North
+            }
+        ),
+        Action::Right
+    );
+    assert_eq!(
+        HollandMaze::pilot(
+            &maze,
+            Pose {
+                col: 4,
+                row: 7,
+                heading: Heading::East
+            }
+        ),
+        Action::Left
+    );
     // Facing south in the dead end (TRAP), a left turn stops after one quarter (now CORNER_STARBOARD).
     assert_eq!(
         HollandMaze::sustain(&maze, s, Action::Left, 5).heading,
         Heading::East
     );
     // AHEAD runs the whole alley from S to the junction in one step.
-    let n = Pose {
-        heading: Heading::North,
-        ..s
-    };
     assert_eq!(
         HollandMaze::sustain(&maze, n, Action::Ahead, 5),
         Pose {
@@ -152,8 +184,10 @@ fn the_step_cap_truncates_bad_input_is_an_error_and_a_seed_repeats() {
         env.step(4),
         Err(EnvError::BadAction { action: 4, .. })
     ));
+    // Facing south in the dead end, AHEAD stalls against the wall until the cap.
+    env.reset_facing(Heading::South);
     let last = (0..3)
-        .map(|_| env.step(Action::Stop.index()).unwrap())
+        .map(|_| env.step(Action::Ahead.index()).unwrap())
         .last()
         .unwrap();
     assert!(last.truncated && !last.terminated);
