@@ -63,7 +63,8 @@ pub struct PasConfig {
     pub constrain: bool,
     /// Re-update predecessors through the result-indexed world model.
     pub world_model: bool,
-    /// Learning rate of the model's re-updates in (0, 1].
+    /// Learning rate of the model's re-updates in (0, 1] (1: a full backup from the remembered outcome,
+    /// right for a world that repeats its outcomes; lower it for a noisy one).
     pub model_alpha: f64,
     /// A value change larger than this is significant (triggers and continues a model sweep).
     pub significance: f64,
@@ -84,7 +85,7 @@ impl Default for PasConfig {
             similarity: 6,
             constrain: true,
             world_model: true,
-            model_alpha: 0.5,
+            model_alpha: 1.0,
             significance: 1e-3,
             model_updates: 64,
         }

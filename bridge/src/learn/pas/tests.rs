@@ -185,6 +185,7 @@ fn the_world_model_carries_a_new_reward_back_along_the_chain_within_its_bound() 
     let config = PasConfig {
         depth: 0,
         generalise: false,
+        model_alpha: 0.5,
         ..PasConfig::default()
     };
     let start = |l: &PasLearner| l.tried(l.key(FREE), AHEAD);
