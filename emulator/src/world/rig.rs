@@ -28,6 +28,11 @@ pub trait WiredWorld: Send + std::fmt::Debug {
     }
     /// The world as `Any`, for a runner that knows the concrete world and wants its details.
     fn as_any(&self) -> &dyn Any;
+    /// The world as mutable `Any`, for a runner that changes it between phases (puts a robot back at
+    /// its start); `None` for worlds that allow no such change.
+    fn as_any_mut(&mut self) -> Option<&mut dyn Any> {
+        None
+    }
 }
 
 /// A board with an optional wired world. It is itself a [`Board`]: whoever runs it (a link, a test)
@@ -94,6 +99,12 @@ impl Rig {
         self.world.as_deref()
     }
 
+    /// The wired world, mutable (see [`WiredWorld::as_any_mut`]); its inputs to the board change at
+    /// its next tick.
+    pub fn world_mut(&mut self) -> Option<&mut (dyn WiredWorld + 'static)> {
+        self.world.as_deref_mut()
+    }
+
     /// Pin edges dropped because nobody drained them from the rig.
     pub fn edges_dropped(&self) -> u64 {
         self.edges_dropped
@@ -156,6 +167,9 @@ impl Board for Rig {
     }
     fn drain_uart_output(&mut self, out: &mut Vec<(u64, u8)>) {
         self.board.drain_uart_output(out);
+    }
+    fn flush_uart_tx(&mut self) {
+        self.board.flush_uart_tx();
     }
     fn push_uart_input(&mut self, bytes: &[u8]) {
         self.board.push_uart_input(bytes);
