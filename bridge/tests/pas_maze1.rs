@@ -188,6 +188,13 @@ fn pas_learns_maze_1_in_tens_of_trials_and_the_baselines_do_not() {
             ..PasConfig::default()
         }),
     );
+    let free = measure(
+        "PAS, all 4 actions (no constraint)",
+        &pas(PasConfig {
+            constrain: false,
+            ..PasConfig::default()
+        }),
+    );
     let dyna_pas = measure(
         "Dyna-Q on PAS states (n = 10)",
         &dyna(DynaQConfig {
@@ -238,7 +245,7 @@ fn pas_learns_maze_1_in_tens_of_trials_and_the_baselines_do_not() {
     for w in [dyna_pas[1], dyna_pas50[1]] {
         assert!(full[1].at_p >= w.at_p + 0.3, "{:?} vs {w:?}", full[1]);
     }
-    let _ = (no_gen, plain);
+    let _ = (no_gen, plain, free);
 }
 
 /// One run trial by trial with its percepts and actions: `SEED=2 cargo test -p tether-bridge --test
