@@ -92,6 +92,9 @@ impl Default for PasConfig {
     }
 }
 
+/// The largest [`PasConfig::model_updates`] accepted.
+pub const MAX_MODEL_UPDATES: usize = 100_000;
+
 /// What [`PasLearner::decide`] settles.
 enum Choice {
     /// This action.
@@ -172,6 +175,13 @@ impl PasLearner {
                 "significance",
                 config.significance,
                 "must be a finite number >= 0",
+            );
+        }
+        if config.model_updates > MAX_MODEL_UPDATES {
+            return bad(
+                "model_updates",
+                config.model_updates as f64,
+                "at most 100000 re-updates per step (the bound is what keeps a sweep finite)",
             );
         }
         let history = Sequence::new(config.depth);

@@ -349,6 +349,10 @@ fn bad_input_is_an_error() {
             significance: -1.0,
             ..PasConfig::default()
         },
+        PasConfig {
+            model_updates: MAX_MODEL_UPDATES + 1,
+            ..PasConfig::default()
+        },
     ] {
         assert!(
             matches!(
