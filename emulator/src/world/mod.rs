@@ -15,6 +15,7 @@
 pub mod alice;
 pub mod env;
 pub mod frozen_lake;
+pub mod holland_maze;
 pub mod registry;
 pub mod rig;
 
