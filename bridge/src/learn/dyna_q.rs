@@ -210,6 +210,10 @@ impl Learner for DynaQ {
     fn name(&self) -> &'static str {
         NAME
     }
+    fn advance(&mut self, state: usize, action: usize) -> Result<(), LearnError> {
+        // The inherent method: follow the step in the sequence state.
+        DynaQ::advance(self, state, action)
+    }
     fn shape(&self) -> (usize, usize) {
         (self.states, self.actions)
     }

@@ -42,6 +42,12 @@ pub trait Learner: Send + std::fmt::Debug {
     fn greedy(&self, state: usize) -> Result<usize, LearnError>;
     /// Learn from one transition.
     fn learn(&mut self, t: &Transition) -> Result<(), LearnError>;
+    /// `action` was taken in `state` without learning from it (an evaluation step, after
+    /// [`Learner::greedy`]). Learners whose state is a history of percepts and actions (PAS, Dyna-Q on
+    /// sequences) follow the step here; for the others it does nothing.
+    fn advance(&mut self, state: usize, action: usize) -> Result<(), LearnError> {
+        check_bounds(self.shape(), state, Some(action))
+    }
     /// The episode ended (learners that update backwards from an episode's end do it here).
     fn end_episode(&mut self) -> Result<(), LearnError> {
         Ok(())

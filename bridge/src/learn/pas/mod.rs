@@ -352,6 +352,10 @@ impl Learner for PasLearner {
     fn name(&self) -> &'static str {
         NAME
     }
+    fn advance(&mut self, state: usize, action: usize) -> Result<(), LearnError> {
+        // The inherent method: follow the step in the sequence state.
+        PasLearner::advance(self, state, action)
+    }
     fn shape(&self) -> (usize, usize) {
         (PERCEPTS, ACTIONS)
     }
