@@ -1,5 +1,9 @@
 //! The direct interface: a world stepped by a learner's action, with no MCU in between.
 
+/// One possible outcome of an action in a world with a known model, as Gymnasium's `P[s][a]` lists
+/// it: (probability, next state, reward, terminated).
+pub type Outcome = (f64, usize, f64, bool);
+
 /// What a world shows after a reset or a step.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Observation {

@@ -8,6 +8,7 @@
 //! HFFG    moving off the grid leaves the agent where it is
 //! ```
 
+pub use super::env::Outcome;
 use super::env::{Env, EnvError, Observation, Step};
 use crate::rng::Rng;
 
@@ -21,9 +22,6 @@ const LEFT: usize = 0;
 const DOWN: usize = 1;
 const RIGHT: usize = 2;
 const UP: usize = 3;
-
-/// One possible outcome of an action: (probability, next state, reward, terminated).
-pub type Outcome = (f64, usize, f64, bool);
 
 /// FrozenLake-v1, 4x4.
 #[derive(Debug, Clone)]

@@ -12,9 +12,11 @@
 //! A world knows pins, voltages and pulse widths, never opcodes or learners. Every world is
 //! deterministic for its seed.
 
+pub mod copy_task;
 pub mod env;
 pub mod frozen_lake;
 pub mod rig;
+pub mod taxi;
 
-pub use env::{Env, EnvError, Observation, Step};
+pub use env::{Env, EnvError, Observation, Outcome, Step};
 pub use rig::{Rig, WiredWorld};
