@@ -16,6 +16,8 @@ use crate::rng::Rng;
 pub const MAP_4X4: [&str; 4] = ["SFFF", "FHFH", "FFFH", "HFFG"];
 /// Gymnasium's `max_episode_steps` for FrozenLake-v1 4x4.
 pub const TIME_LIMIT: u32 = 100;
+/// Gymnasium's `success_rate` on the slippery lake: the chance of moving the intended way.
+pub const SUCCESS_RATE: f64 = 1.0 / 3.0;
 const SIDE: usize = 4;
 const ACTIONS: usize = 4;
 const LEFT: usize = 0;
@@ -57,24 +59,29 @@ impl FrozenLake {
     }
 
     /// Gymnasium's `P[state][action]`: the outcomes in its order (for slippery, the directions
-    /// `(a - 1) % 4`, `a`, `(a + 1) % 4`). Terminal states (holes, goal) keep their own transitions as
-    /// Gymnasium lists them: staying put with reward 0 and terminated.
+    /// `(a - 1) % 4`, `a`, `(a + 1) % 4`, with probabilities `success_rate` = 1/3 for the intended one
+    /// and `(1 - success_rate) / 2` for each perpendicular one, computed as Gymnasium computes them, so
+    /// the table is equal to the last bit). Terminal states (holes, goal) have the one outcome
+    /// Gymnasium lists for them, slippery or not: staying put with probability 1, reward 0, terminated.
     pub fn transitions(&self, state: usize, action: usize) -> Vec<Outcome> {
         let tile = Self::tile(state);
-        let directions: Vec<usize> =
-            if self.slippery { vec![(action + ACTIONS - 1) % ACTIONS, action, (action + 1) % ACTIONS] } else { vec![action] };
-        let p = 1.0 / directions.len() as f64;
-        directions
-            .into_iter()
-            .map(|d| {
-                if tile == b'H' || tile == b'G' {
-                    return (p, state, 0.0, true);
-                }
-                let next = Self::moved(state, d);
-                let t = Self::tile(next);
-                (p, next, if t == b'G' { 1.0 } else { 0.0 }, t == b'H' || t == b'G')
-            })
-            .collect()
+        if tile == b'H' || tile == b'G' {
+            return vec![(1.0, state, 0.0, true)];
+        }
+        let outcome = |p: f64, d: usize| {
+            let next = Self::moved(state, d);
+            let t = Self::tile(next);
+            (p, next, if t == b'G' { 1.0 } else { 0.0 }, t == b'H' || t == b'G')
+        };
+        if !self.slippery {
+            return vec![outcome(1.0, action)];
+        }
+        let fail_rate = (1.0 - SUCCESS_RATE) / 2.0;
+        vec![
+            outcome(fail_rate, (action + ACTIONS - 1) % ACTIONS),
+            outcome(SUCCESS_RATE, action),
+            outcome(fail_rate, (action + 1) % ACTIONS),
+        ]
     }
 }
 
@@ -102,6 +109,7 @@ impl Env for FrozenLake {
             return Err(EnvError::EpisodeOver { env: self.name() });
         }
         let outcomes = self.transitions(self.state, action);
+        // Slippery outcomes are thirds (to the last bit of Gymnasium's arithmetic): one uniform draw.
         let pick = if outcomes.len() == 1 { 0 } else { self.rng.below(outcomes.len() as u64) as usize };
         let (_, next, reward, terminated) = outcomes[pick];
         self.state = next;
@@ -136,6 +144,9 @@ mod tests {
         let t = lake.transitions(0, DOWN);
         assert_eq!(t.iter().map(|o| o.1).collect::<Vec<_>>(), vec![0, 4, 1]);
         assert!(t.iter().all(|o| (o.0 - 1.0 / 3.0).abs() < 1e-12));
+        assert!((t.iter().map(|o| o.0).sum::<f64>() - 1.0).abs() < 1e-12);
+        // A hole has one outcome, slippery or not.
+        assert_eq!(lake.transitions(5, DOWN), vec![(1.0, 5, 0.0, true)]);
         let mut lake = FrozenLake::new(true, 0);
         lake.reset();
         assert!(matches!(lake.step(4), Err(EnvError::BadAction { action: 4, .. })));
