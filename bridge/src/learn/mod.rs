@@ -6,6 +6,7 @@
 //! includes that generator, so a run resumed from a checkpoint continues exactly as an unbroken one.
 
 pub mod q;
+pub mod qlite;
 pub mod schedule;
 pub mod table;
 
