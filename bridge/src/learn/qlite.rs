@@ -82,6 +82,7 @@ pub struct QLiteLearner {
     config: QLiteConfig,
     q: QTable,
     delta: QTable,
+    noise_scale: f64,
     rng: Rng,
     steps: u64,
 }
@@ -92,6 +93,7 @@ struct Saved {
     config: QLiteConfig,
     q: QTable,
     delta: QTable,
+    noise_scale: f64,
     rng: u64,
     steps: u64,
 }
@@ -188,9 +190,30 @@ impl QLiteLearner {
             config,
             q: QTable::new(states, actions, 0.0),
             delta: QTable::new(states, actions, 0.0),
+            noise_scale: NOISE_SCALE,
             rng: Rng::new(seed),
             steps: 0,
         })
+    }
+
+    /// The same learner with another noise scale than [`NOISE_SCALE`]: not a parameter of the
+    /// algorithm (the paper fixes the noise as "arbitrarily small"), only for studying how much the
+    /// unstated constant matters. Must be finite and at least 0.
+    pub fn with_noise_scale(mut self, scale: f64) -> Result<Self, LearnError> {
+        if !(scale.is_finite() && scale >= 0.0) {
+            return Err(LearnError::BadParameter {
+                name: "noise_scale",
+                value: scale,
+                why: "the noise scale must be finite and at least 0",
+            });
+        }
+        self.noise_scale = scale;
+        Ok(self)
+    }
+
+    /// The noise vector's scale in use.
+    pub fn noise_scale(&self) -> f64 {
+        self.noise_scale
     }
 
     /// The parameters.
@@ -218,7 +241,7 @@ impl QLiteLearner {
     pub fn decide(&mut self, state: usize) -> Result<Decision, LearnError> {
         check_bounds(self.shape(), state, None)?;
         let noise: Vec<f64> = (0..self.q.actions)
-            .map(|_| self.rng.unit() * NOISE_SCALE)
+            .map(|_| self.rng.unit() * self.noise_scale)
             .collect();
         let tau = self.tau(state);
         let weights = weights(self.q.row(state), tau, &noise);
@@ -282,6 +305,7 @@ impl Learner for QLiteLearner {
             config: self.config,
             q: self.q.clone(),
             delta: self.delta.clone(),
+            noise_scale: self.noise_scale,
             rng: self.rng.state(),
             steps: self.steps,
         };
@@ -334,6 +358,7 @@ impl Learner for QLiteLearner {
         self.config = s.config;
         self.q = s.q;
         self.delta = s.delta;
+        self.noise_scale = s.noise_scale;
         self.rng = Rng::from_state(s.rng);
         self.steps = s.steps;
         Ok(())
