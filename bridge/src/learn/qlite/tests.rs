@@ -212,9 +212,14 @@ fn learns_the_not_slippery_lake_and_resumes_exactly_with_its_generator() {
     }
     assert_eq!(reward, 1.0);
 
+    let mut l = l.with_noise_scale(1e-3).unwrap();
     let saved = l.save().unwrap();
     let mut copy = QLiteLearner::new(16, 4, QLiteConfig::default(), 77).unwrap();
     copy.load(&saved).unwrap();
+    assert_eq!(
+        (copy.noise_scale(), copy.config().alpha, copy.steps()),
+        (1e-3, 0.5, l.steps())
+    );
     let (mut a, mut b) = (FrozenLake::new(true, 4), FrozenLake::new(true, 4));
     run_lake(&mut l, &mut a, 30);
     run_lake(&mut copy, &mut b, 30);
@@ -292,6 +297,18 @@ fn bad_input_is_an_error() {
         .save()
         .unwrap();
     assert!(matches!(l.load(&q_save), Err(LearnError::BadSave { .. })));
+    for scale in [-1e-6, f64::NAN, f64::INFINITY] {
+        let built = QLiteLearner::new(4, 2, QLiteConfig::default(), 0)
+            .unwrap()
+            .with_noise_scale(scale);
+        assert!(matches!(
+            built,
+            Err(LearnError::BadParameter {
+                name: "noise_scale",
+                ..
+            })
+        ));
+    }
     let mut damaged = l.save().unwrap();
     damaged["delta"]["values"][0] = serde_json::json!(-1.0);
     assert!(matches!(l.load(&damaged), Err(LearnError::BadSave { .. })));
