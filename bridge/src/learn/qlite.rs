@@ -34,6 +34,11 @@
 //! * `zeta == tau` takes the "otherwise" branch (a sample), as the paper's wording orders the cases.
 //! * Delta saturates at `f64::MAX` rather than becoming infinite when a value jumps by more than ~709.
 //! * The greedy (evaluation) policy is `argmax_a Q(s,a)`, the first of equals.
+//! * Eq. 3.2's sum runs `j = 0..k` over "the k available actions": read as each action once.
+//!
+//! `learn` draws the next state's noise from the learner's own generator, so a run is reproducible
+//! for a seed given the same order of `select` and `learn` calls, and a saved learner (which includes
+//! the generator's state) continues exactly.
 //!
 //! The weights are computed with a common factor taken out (`e^{-c}` with `c` the largest exponent
 //! or noise logarithm), which leaves eq. 3.2's value unchanged and keeps `(1 + tau)^q` finite for
