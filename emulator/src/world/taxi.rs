@@ -102,6 +102,9 @@ impl TaxiState {
 #[derive(Debug, Clone)]
 pub struct Taxi {
     rng: Rng,
+    /// The states an episode can start in, in index order (Gymnasium's support of
+    /// `initial_state_distrib`).
+    initial: Vec<usize>,
     state: usize,
     steps: u32,
     over: bool,
@@ -110,8 +113,10 @@ pub struct Taxi {
 impl Taxi {
     /// The taxi world; `seed` drives the initial states.
     pub fn new(seed: u64) -> Self {
+        let initial = (0..STATES).filter(|&s| Self::initial(s)).collect();
         Self {
             rng: Rng::new(seed),
+            initial,
             state: 0,
             steps: 0,
             over: true,
@@ -213,8 +218,7 @@ impl Env for Taxi {
     fn reset(&mut self) -> Observation {
         // Uniform over the initial states, in index order, as a categorical sample over
         // `initial_state_distrib` is.
-        let initial: Vec<usize> = (0..STATES).filter(|&s| Self::initial(s)).collect();
-        self.state = initial[self.rng.below(initial.len() as u64) as usize];
+        self.state = self.initial[self.rng.below(self.initial.len() as u64) as usize];
         self.steps = 0;
         self.over = false;
         Observation::Discrete(self.state)
