@@ -7,10 +7,11 @@
 //!
 //! The paper reports its comparison as curves only. What holds here: on Taxi both reach the
 //! optimum and Q-lite gets there in fewer steps at the same learning rate (the paper: similar
-//! results); on the slippery lake Q-learning reaches the best stationary policy while Q-lite's
-//! greedy policy stays far below it (the paper: Q-lite may do better under sparse rewards, which
-//! this does not reproduce); on Copy Q-learning solves the curriculum, Q-lite copies about half
-//! the tapes (the paper: both converge on the optimal policy).
+//! results, both optimal, Q-learning slightly ahead before converging); on the slippery lake
+//! Q-learning reaches the best stationary policy while Q-lite's greedy policy stays far below it
+//! (the paper: Q-lite may do better under sparse rewards, which this does not reproduce); on Copy
+//! Q-learning solves the curriculum, Q-lite copies about half the tapes (the paper: Q-lite may do
+//! better with a non-stationary goal, not reproduced either).
 
 mod qlite_dev;
 

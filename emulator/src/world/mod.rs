@@ -12,11 +12,15 @@
 //! A world knows pins, voltages and pulse widths, never opcodes or learners. Every world is
 //! deterministic for its seed.
 
+pub mod alice;
 pub mod copy_task;
 pub mod env;
 pub mod frozen_lake;
+pub mod holland_maze;
+pub mod registry;
 pub mod rig;
 pub mod taxi;
 
 pub use env::{Env, EnvError, Observation, Outcome, Step};
+pub use registry::{WIRED_WORLDS, wired_world};
 pub use rig::{Rig, WiredWorld};
