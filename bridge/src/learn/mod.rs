@@ -8,6 +8,7 @@
 pub mod dyna_q;
 pub mod pas;
 pub mod q;
+pub mod qlite;
 pub mod schedule;
 pub mod table;
 
