@@ -8,6 +8,7 @@ mod identify;
 mod monitor;
 mod ping;
 mod ports;
+mod world;
 
 /// tether connects reinforcement learners on a PC to small robots' microcontrollers over serial links, and
 /// runs the same experiments against a cycle-exact emulator of the microcontroller with no hardware at all.
@@ -23,7 +24,8 @@ mod ports;
     tether emulate --image emulator/tests/corpus/elf/crc-Os.elf     run firmware, UART on stdout\n  \
     tether identify --device emulated:atmega328p:firmware/images/atmega328p/io-server-alice.elf\n  \
     tether ping --port /dev/ttyACM0                                 round trips next to the wire limit\n  \
-    tether budget firmware/images/atmega328p/io-server-alice.elf     flash / RAM like the Arduino IDE\n\n\
+    tether budget firmware/images/atmega328p/io-server-alice.elf     flash / RAM like the Arduino IDE\n  \
+    tether world --world alice-x-maze --policy reflex                watch Alice drive in her maze\n\n\
     Each command's --help is its manual."
 )]
 pub struct Cli {
@@ -41,6 +43,7 @@ enum Command {
     Identify(identify::Cmd),
     Ping(ping::Cmd),
     Monitor(monitor::Cmd),
+    World(world::Cmd),
 }
 
 impl Cli {
@@ -58,6 +61,7 @@ impl Cli {
             Command::Identify(cmd) => cmd.run(),
             Command::Ping(cmd) => cmd.run(),
             Command::Monitor(cmd) => cmd.run(),
+            Command::World(cmd) => cmd.run(),
         }
     }
 }

@@ -97,6 +97,19 @@ impl AliceEnv {
     }
 }
 
+/// A hand-written reflex, not a learner: forward unless a front sensor sees an obstacle, then turn
+/// away from it (right from a wall on the front-left, left otherwise). What a good policy earns, for
+/// comparison with learned ones and for watching the robot (`tether world --policy reflex`).
+pub fn reflex(readings: &[f64; SENSORS]) -> usize {
+    let s = ir::state_of(readings);
+    let (front, front_left, front_right) = (s & 1 != 0, s & 2 != 0, s & 4 != 0);
+    match (front, front_left, front_right) {
+        (false, false, false) => FORWARD,
+        (_, true, false) => TURN_RIGHT,
+        _ => TURN_LEFT,
+    }
+}
+
 impl Env for AliceEnv {
     fn name(&self) -> &'static str {
         match self.alice.maze().kind {

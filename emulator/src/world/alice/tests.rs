@@ -98,14 +98,6 @@ fn reward_per_minute(
 fn a_random_policy_earns_far_less_than_a_reflex_in_both_mazes() {
     const MINUTES: u64 = 5;
     const SEEDS: u64 = 4;
-    let reflex = |r: &[f64; 4]| {
-        let s = state_of(r);
-        match (s & 1 != 0, s & 2 != 0, s & 4 != 0) {
-            (false, false, false) => FORWARD,
-            (_, true, false) => TURN_RIGHT,
-            _ => TURN_LEFT,
-        }
-    };
     for (kind, random_range, reflex_min) in [
         (MazeKind::X, -45.0..15.0, 250.0),
         (MazeKind::H, -150.0..-100.0, -10.0),
