@@ -91,5 +91,6 @@ fn world_runs_firmware_wired_to_the_maze() {
         out.contains("minute   1: at (25, 40) mm heading 90 deg, 0 mm driven, 0 wall contacts"),
         "{out}"
     );
+    assert!(out.contains("0 marked cycles, world reward 0"), "{out}");
     assert!(out.contains("sensors now: Front "), "{out}");
 }

@@ -178,7 +178,11 @@ fn summary(m: &[(&'static str, f64)]) -> String {
         get("contact_s")
     );
     if m.iter().any(|(n, _)| *n == "steps") {
-        s.push_str(&format!(", {} step markers", get("steps")));
+        s.push_str(&format!(
+            ", {} marked cycles, world reward {}",
+            get("steps"),
+            get("world_reward")
+        ));
     }
     s
 }

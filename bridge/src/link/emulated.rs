@@ -20,6 +20,10 @@ const BITS_PER_BYTE: f64 = 10.0;
 /// Looks at the UART per byte time at the firmware's baud: slower links (the PIC's 19200 baud) need
 /// no finer steps than a quarter of their own byte.
 const LOOKS_PER_BYTE: f64 = 4.0;
+/// Longest run between two looks at the UART while nobody waits for a byte ([`Link::pause`]): 10 ms.
+/// Device bytes carry the cycle they ended, so the look's grain changes no timing; it only bounds what
+/// piles up between two looks.
+const PAUSE_STEPS_PER_SECOND: u64 = 100;
 /// Bytes from the device kept for the host at most; beyond this the oldest are dropped and counted
 /// (a host that never reads must not grow memory without bound).
 const MAX_TO_HOST: usize = 1 << 16;
@@ -161,7 +165,7 @@ impl EmulatedLink {
     /// Runs the board to `target`, feeding it host bytes when they are due and collecting its output;
     /// returns early once a device byte is readable if `until_readable`.
     fn advance(&mut self, target: u64, until_readable: bool) -> Result<(), LinkError> {
-        let step = self.step();
+        let step = if until_readable { self.step() } else { (self.rig.cycle_hz() / PAUSE_STEPS_PER_SECOND).max(1) };
         loop {
             let now = self.rig.cycles();
             self.feed_due(now);

@@ -48,7 +48,8 @@ impl Vec2 {
 
     /// Length.
     pub fn length(self) -> f64 {
-        self.x.hypot(self.y)
+        // Not hypot: its care for overflow costs a third of a physics step, and maze lengths are small.
+        (self.x * self.x + self.y * self.y).sqrt()
     }
 }
 

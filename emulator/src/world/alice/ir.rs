@@ -106,20 +106,39 @@ pub fn volts_at(distance_mm: Option<f64>) -> f64 {
     }
 }
 
+/// The cone's rays: (cosine, sine) of each ray's offset from the axis, and its Gaussian weight
+/// normalised so the weights sum to 1. Computed once.
+fn beam() -> &'static [(f64, f64, f64); BEAM_RAYS] {
+    static BEAM: std::sync::OnceLock<[(f64, f64, f64); BEAM_RAYS]> = std::sync::OnceLock::new();
+    BEAM.get_or_init(|| {
+        let mut rays = [(1.0, 0.0, 0.0); BEAM_RAYS];
+        for (k, ray) in rays.iter_mut().enumerate() {
+            let spread = (k as f64 / (BEAM_RAYS - 1) as f64) * 2.0 - 1.0; // -1 ..= 1
+            let off = spread * BEAM_HALF_ANGLE;
+            *ray = (
+                off.cos(),
+                off.sin(),
+                (-0.5 * (off / BEAM_SIGMA).powi(2)).exp(),
+            );
+        }
+        let total: f64 = rays.iter().map(|r| r.2).sum();
+        rays.map(|(c, s, w)| (c, s, w / total))
+    })
+}
+
 /// The noiseless reading of a sensor on the rim (radius `rim_mm`) of a body at `centre` heading
 /// `heading`, looking at `sensor.angle()` from the heading.
 pub fn reading(walls: &[Segment], centre: Vec2, heading: f64, rim_mm: f64, sensor: Sensor) -> f64 {
-    let axis = heading + sensor.angle();
-    let origin = centre.plus(Vec2::from_angle(axis).scale(rim_mm));
-    let (mut sum, mut weights) = (0.0, 0.0);
-    for k in 0..BEAM_RAYS {
-        let spread = (k as f64 / (BEAM_RAYS - 1) as f64) * 2.0 - 1.0; // -1 ..= 1
-        let off = spread * BEAM_HALF_ANGLE;
-        let w = (-0.5 * (off / BEAM_SIGMA).powi(2)).exp();
-        sum += w * volts_at(cast(walls, origin, Vec2::from_angle(axis + off)));
-        weights += w;
-    }
-    sum / weights
+    let axis = Vec2::from_angle(heading + sensor.angle());
+    let origin = centre.plus(axis.scale(rim_mm));
+    beam()
+        .iter()
+        .map(|&(c, s, w)| {
+            // The axis turned by the ray's offset (a rotation by its cosine and sine).
+            let dir = Vec2::new(axis.x * c - axis.y * s, axis.x * s + axis.y * c);
+            w * volts_at(cast(walls, origin, dir))
+        })
+        .sum()
 }
 
 /// What the PIC16F877's (and the ATmega328P's) 10-bit ADC reads for `volts` against a 5 V reference,

@@ -24,7 +24,9 @@ pub mod robot;
 pub mod trace;
 pub mod wired;
 
-pub use direct::{ACTIONS, AliceEnv, CYCLE_S, CYCLES_PER_MINUTE, FORWARD, TURN_LEFT, TURN_RIGHT, reflex};
+pub use direct::{
+    ACTIONS, AliceEnv, CYCLE_S, CYCLES_PER_MINUTE, FORWARD, TURN_LEFT, TURN_RIGHT, reflex,
+};
 pub use drive::WheelDrive;
 pub use ir::{Sensor, state_of, too_close};
 pub use maze::{Maze, MazeKind, Pose};

@@ -156,6 +156,11 @@ impl Alice {
         self.trail.record(self.body.pose.position);
     }
 
+    /// Seconds driven so far with both wheels forward.
+    pub fn forward_seconds(&self) -> f64 {
+        self.forward_s
+    }
+
     /// The four sensors' noiseless voltages, in channel order.
     pub fn true_readings(&self) -> [f64; SENSORS] {
         let Pose { position, heading } = self.body.pose;

@@ -234,3 +234,35 @@ fn the_wired_world_puts_the_sensor_voltages_on_the_adc() {
     crate::world::WiredWorld::tick(&mut world, &mut pic, 0.005, &[]).unwrap();
     assert_ne!(pic.io().adc.inputs, before);
 }
+
+#[test]
+fn the_wired_world_judges_each_marked_cycle_as_the_paper_does() {
+    use crate::board::{Pin, PinEdge, PortName};
+    use crate::world::WiredWorld;
+    let mut pic = Pic16f877::new();
+    pic.set_config(PIC_CONFIG);
+    let mut world = AliceWired::new(Maze::new(MazeKind::X), AlicePins::default(), 4);
+    world.attach(&mut pic).unwrap();
+    let edge = |cycle, bit, high| PinEdge {
+        cycle,
+        pin: Pin::new(PortName::B, bit),
+        high,
+    };
+    // Both motors forward from the start; the marker toggles every 200 ms (200,000 PIC cycles) for 40
+    // cycles, ticked once a cycle as a coarse rig would.
+    let mut marker = false;
+    let mut first = vec![edge(0, 0, true), edge(0, 2, true)];
+    for k in 1..=40u64 {
+        marker = !marker;
+        let mut edges = std::mem::take(&mut first);
+        edges.push(edge(k * 200_000, 4, marker));
+        world.tick(&mut pic, k as f64 * CYCLE_S, &edges).unwrap();
+    }
+    assert_eq!(world.steps(), 40);
+    // 39 judged cycles (the first toggle opens the first): the same +1s then -1s as the direct front.
+    let m: std::collections::HashMap<_, _> = world.metrics().into_iter().collect();
+    let hits = m["world_hits"];
+    assert!((16.0..=19.0).contains(&hits), "{m:?}");
+    assert_eq!(m["world_reward"], (39.0 - hits) - hits);
+    assert_eq!(m["contacts"], 1.0);
+}

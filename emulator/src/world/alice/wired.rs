@@ -17,7 +17,7 @@
 //! a 200 ms learning cycle reads them.
 
 use super::drive::WheelDrive;
-use super::ir::SENSORS;
+use super::ir::{self, SENSORS};
 use super::maze::Maze;
 use super::robot::Alice;
 use crate::EmuError;
@@ -90,6 +90,12 @@ pub struct AliceWired {
     now_s: f64,
     /// Step-marker toggles seen.
     steps: u64,
+    /// At the last marker toggle: (its time, the robot's forward seconds then).
+    last_marker: Option<(f64, f64)>,
+    /// The paper's reward summed over the cycles between marker toggles, as the world judges them.
+    reward: f64,
+    /// Cycles between marker toggles that ended too close to a wall.
+    hits: u64,
     /// The board's cycle counter restarts at a reset; seconds run before it, so the world's clock
     /// never goes back.
     offset_s: f64,
@@ -104,6 +110,9 @@ impl AliceWired {
             levels: [false; 4],
             now_s: 0.0,
             steps: 0,
+            last_marker: None,
+            reward: 0.0,
+            hits: 0,
             offset_s: 0.0,
         }
     }
@@ -126,6 +135,33 @@ impl AliceWired {
     /// Step-marker toggles seen (learning cycles the firmware has run).
     pub fn steps(&self) -> u64 {
         self.steps
+    }
+
+    /// The paper's reward summed over the learning cycles the firmware marked (between two toggles of
+    /// the step marker), judged by the world: -1 when a front sensor is too close to a wall at the
+    /// cycle's end (noiseless reading, compact-q's threshold), else +1 when both wheels ran forward for
+    /// most of the cycle, else 0. A firmware-independent check of the reward the firmware reports.
+    pub fn world_reward(&self) -> f64 {
+        self.reward
+    }
+
+    /// A marker toggled at `t`: one learning cycle ended.
+    fn marker(&mut self, t: f64) {
+        self.run_to(t);
+        self.steps += 1;
+        let forward_now = self.alice.forward_seconds();
+        if let Some((since, forward_then)) = self.last_marker {
+            let r = if ir::too_close(&self.alice.true_readings()) {
+                self.hits += 1;
+                -1.0
+            } else if forward_now - forward_then > (t - since) / 2.0 {
+                1.0
+            } else {
+                0.0
+            };
+            self.reward += r;
+        }
+        self.last_marker = Some((t, forward_now));
     }
 
     fn apply_levels(&mut self) {
@@ -182,7 +218,7 @@ impl WiredWorld for AliceWired {
         let motor_pins = self.pins.motor_pins();
         for e in edges {
             if Some(e.pin) == self.pins.step_marker {
-                self.steps += 1;
+                self.marker(self.offset_s + e.cycle as f64 / hz);
                 continue;
             }
             let Some(i) = motor_pins.iter().position(|p| *p == e.pin) else {
@@ -202,6 +238,8 @@ impl WiredWorld for AliceWired {
     fn metrics(&self) -> Vec<(&'static str, f64)> {
         let mut m = self.alice.metrics();
         m.push(("steps", self.steps as f64));
+        m.push(("world_reward", self.reward));
+        m.push(("world_hits", self.hits as f64));
         m
     }
 
