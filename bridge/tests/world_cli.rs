@@ -94,3 +94,73 @@ fn world_runs_firmware_wired_to_the_maze() {
     assert!(out.contains("0 marked cycles, world reward 0"), "{out}");
     assert!(out.contains("sensors now: Front "), "{out}");
 }
+
+/// Intel HEX of `bytes` from address 0, plus optional extra records.
+fn hex(bytes: &[u8], extra: &[(u16, &[u8])]) -> String {
+    let record = |addr: u16, data: &[u8]| {
+        let mut b = vec![data.len() as u8, (addr >> 8) as u8, addr as u8, 0];
+        b.extend_from_slice(data);
+        let sum = b.iter().fold(0u8, |a, x| a.wrapping_add(*x)).wrapping_neg();
+        format!(
+            ":{}\n",
+            b.iter()
+                .chain([sum].iter())
+                .map(|x| format!("{x:02X}"))
+                .collect::<String>()
+        )
+    };
+    let mut out = record(0, bytes);
+    for (addr, data) in extra {
+        out += &record(*addr, data);
+    }
+    out + ":00000001FF\n"
+}
+
+#[test]
+fn emulate_wires_alice_to_either_mcu_and_reports_where_she_went() {
+    let dir = std::env::temp_dir().join(format!("tether-world-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Both motors forward (port B bits 0 and 2), then spin: PIC16F877 and ATmega328P.
+    let pic: Vec<u8> = [0x1683u16, 0x0186, 0x1283, 0x3005, 0x0086, 0x2805]
+        .iter()
+        .flat_map(|w| w.to_le_bytes())
+        .collect();
+    let avr: Vec<u8> = [0xE10Fu16, 0xB904, 0xE005, 0xB905, 0xCFFF]
+        .iter()
+        .flat_map(|w| w.to_le_bytes())
+        .collect();
+    let config = 0x3F71u16.to_le_bytes();
+    std::fs::write(dir.join("pic.hex"), hex(&pic, &[(0x2007 * 2, &config)])).unwrap();
+    std::fs::write(dir.join("avr.hex"), hex(&avr, &[])).unwrap();
+    for (mcu, image, cycles) in [
+        ("pic16f877", "pic.hex", "2000000"),
+        ("atmega328p", "avr.hex", "32000000"),
+    ] {
+        let image = dir.join(image);
+        let (ok, _, err) = tether(&[
+            "emulate",
+            "--mcu",
+            mcu,
+            "--image",
+            image.to_str().unwrap(),
+            "--max-cycles",
+            cycles,
+            "--world",
+            "alice-x-maze",
+        ]);
+        assert!(ok, "{mcu}: {err}");
+        // Two seconds at 40 mm/s from the centre.
+        let y: f64 = err
+            .split("y_mm ")
+            .nth(1)
+            .and_then(|rest| rest.split(',').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{mcu}: {err}"));
+        assert!(
+            err.contains("tether: alice-x-maze: ") && (79.0..81.0).contains(&y),
+            "{mcu}: {err}"
+        );
+        assert!(err.contains("contacts 0.0"), "{mcu}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -10,6 +10,7 @@ use tether_emulator::image::{AddressSpace, Image, MemoryLimits};
 mod dump;
 mod pic;
 mod pty;
+mod wired;
 
 /// Run a firmware image (ELF or Intel HEX) in tether's cycle-exact emulator.
 ///
@@ -78,6 +79,15 @@ pub struct Cmd {
     /// skipping jumped over).
     #[arg(long)]
     bench: bool,
+    /// Wire a simulated robot to the board's pins: alice-x-maze or alice-h-maze (Alice's motors on port
+    /// B bits 0..3, her step marker on bit 4, her IR sensors on ADC channels 0..3, compact-q's pin map,
+    /// on either MCU). It moves as the firmware drives it and sets the sensor voltages, over any --adc
+    /// on those channels; its figures (position, wall contacts, cycles) are printed on stderr at the end.
+    #[arg(long, value_name = "WORLD")]
+    world: Option<String>,
+    /// With --world: seed of its sensor noise and wheel jitter.
+    #[arg(long, default_value_t = 1, requires = "world")]
+    world_seed: u64,
     /// Run every pass of every polling loop instead of jumping over the passes that cannot change
     /// anything (`while (!(TIFR0 & _BV(OCF0A)));`). The result is the same to the cycle either way; this
     /// is for measuring what the skip saves.
@@ -120,6 +130,10 @@ impl Cmd {
             board.set_adc_voltage(channel, volts).with_context(|| format!("--adc {channel}={volts}"))?;
         }
 
+        let mut world = match &self.world {
+            Some(name) => Some(wired::Wired::new(name, &mut board, self.world_seed)?),
+            None => None,
+        };
         let started = Instant::now();
         let outcome = if self.pty {
             let opts = pty::Options {
@@ -129,11 +143,14 @@ impl Cmd {
                 speed: if self.realtime { 1.0 } else { self.speed },
                 reset_on_open: !self.no_reset_on_open,
             };
-            pty::run(&mut board, &opts)
+            pty::run(&mut board, &opts, world.as_mut())
         } else {
-            run_stdio(&mut board, self.limit(), stop_pc)
+            run_stdio(&mut board, self.limit(), stop_pc, world.as_mut())
         };
         let wall = started.elapsed();
+        if let Some(w) = &world {
+            eprintln!("{}", w.summary());
+        }
 
         if self.bench {
             let cycles = board.cycles();
@@ -204,7 +221,7 @@ fn parse_adc(arg: &str) -> Result<(u8, f64), String> {
 
 /// Run with USART0 on stdout / stdin. stdin is read on its own thread so a quiet terminal never stalls
 /// the emulation.
-fn run_stdio(board: &mut Atmega328p, limit: u64, stop_pc: Option<u32>) -> Result<End> {
+fn run_stdio(board: &mut Atmega328p, limit: u64, stop_pc: Option<u32>, mut world: Option<&mut wired::Wired>) -> Result<End> {
     let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<u8>>(64);
     std::thread::spawn(move || {
         let mut stdin = std::io::stdin();
@@ -221,6 +238,9 @@ fn run_stdio(board: &mut Atmega328p, limit: u64, stop_pc: Option<u32>) -> Result
             board.push_uart_input(&bytes);
         }
         let stop = step_chunk(board, limit, stop_pc)?;
+        if let Some(w) = world.as_deref_mut() {
+            w.tick(board)?;
+        }
         let mut wrote = false;
         for (_, byte) in board.uart_output() {
             // A closed stdout (`| head`) ends nothing: the run still finishes and writes its dump.

@@ -67,9 +67,16 @@ pub(super) fn run(cmd: &Cmd) -> Result<()> {
         let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
         board.load_eeprom(&bytes).with_context(|| format!("loading EEPROM from {}", path.display()))?;
     }
+    let mut world = match &cmd.world {
+        Some(name) => Some(super::wired::Wired::new(name, &mut board, cmd.world_seed)?),
+        None => None,
+    };
     let limit = cmd.max_cycles.unwrap_or(u64::MAX);
     let started = Instant::now();
-    let outcome = run_stdio(&mut board, limit, stop_pc);
+    let outcome = run_stdio(&mut board, limit, stop_pc, world.as_mut());
+    if let Some(w) = &world {
+        eprintln!("{}", w.summary());
+    }
     let wall = started.elapsed().as_secs_f64();
     if cmd.bench {
         let cycles = board.cycles();
@@ -90,7 +97,7 @@ pub(super) fn run(cmd: &Cmd) -> Result<()> {
 }
 
 /// USART on stdout / stdin, in chunks.
-fn run_stdio(board: &mut Pic16f877, limit: u64, stop_pc: u16) -> Result<()> {
+fn run_stdio(board: &mut Pic16f877, limit: u64, stop_pc: u16, mut world: Option<&mut super::wired::Wired>) -> Result<()> {
     let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<u8>>(64);
     std::thread::spawn(move || {
         let mut stdin = std::io::stdin();
@@ -108,6 +115,9 @@ fn run_stdio(board: &mut Pic16f877, limit: u64, stop_pc: u16) -> Result<()> {
         }
         let target = board.cycles().saturating_add(CHUNK_CYCLES).min(limit);
         let stop = if stop_pc == NO_BREAK { board.run_until(target)? } else { board.run_until_pc(stop_pc, target)? };
+        if let Some(w) = world.as_deref_mut() {
+            w.tick(board)?;
+        }
         let out: Vec<u8> = board.uart_output().map(|(_, b)| b).collect();
         if !out.is_empty() {
             // A closed stdout (`| head`) ends nothing: the run still finishes.

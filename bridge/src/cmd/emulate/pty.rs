@@ -66,7 +66,7 @@ enum Link {
 }
 
 /// Run `board` with USART0 bridged to a new pty whose path is printed on stderr.
-pub(super) fn run(board: &mut Atmega328p, opts: &Options) -> Result<End> {
+pub(super) fn run(board: &mut Atmega328p, opts: &Options, mut world: Option<&mut super::wired::Wired>) -> Result<End> {
     let Options { limit, stop_pc, clock, speed, reset_on_open } = *opts;
     let pair = nix::pty::openpty(None, None).context("creating a pseudo-terminal")?;
     // Raw: no echo, no CR/LF translation, no line buffering; bytes pass as the firmware sends them.
@@ -94,6 +94,9 @@ pub(super) fn run(board: &mut Atmega328p, opts: &Options) -> Result<End> {
                 (Link::Booting(at), true) if Instant::now() >= at => {
                     // The DTR pulse: a power-on reset, so the firmware boots for this client.
                     board.reset();
+                    if let Some(w) = world.as_deref_mut() {
+                        w.reattach(board)?;
+                    }
                     pending.clear();
                     started = Instant::now();
                     say(&format!("a client opened {}: board reset", path.display()));
@@ -124,6 +127,9 @@ pub(super) fn run(board: &mut Atmega328p, opts: &Options) -> Result<End> {
             }
         }
         let stop = super::step_chunk(board, limit, stop_pc)?;
+        if let Some(w) = world.as_deref_mut() {
+            w.tick(board)?;
+        }
         pending.extend(board.uart_output().map(|(_, byte)| byte));
         while pending.len() > MAX_PENDING {
             pending.pop_front();
