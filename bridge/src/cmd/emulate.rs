@@ -221,7 +221,12 @@ fn parse_adc(arg: &str) -> Result<(u8, f64), String> {
 
 /// Run with USART0 on stdout / stdin. stdin is read on its own thread so a quiet terminal never stalls
 /// the emulation.
-fn run_stdio(board: &mut Atmega328p, limit: u64, stop_pc: Option<u32>, mut world: Option<&mut wired::Wired>) -> Result<End> {
+fn run_stdio(
+    board: &mut Atmega328p,
+    limit: u64,
+    stop_pc: Option<u32>,
+    mut world: Option<&mut wired::Wired>,
+) -> Result<End> {
     let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<u8>>(64);
     std::thread::spawn(move || {
         let mut stdin = std::io::stdin();

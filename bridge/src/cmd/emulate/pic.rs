@@ -97,7 +97,12 @@ pub(super) fn run(cmd: &Cmd) -> Result<()> {
 }
 
 /// USART on stdout / stdin, in chunks.
-fn run_stdio(board: &mut Pic16f877, limit: u64, stop_pc: u16, mut world: Option<&mut super::wired::Wired>) -> Result<()> {
+fn run_stdio(
+    board: &mut Pic16f877,
+    limit: u64,
+    stop_pc: u16,
+    mut world: Option<&mut super::wired::Wired>,
+) -> Result<()> {
     let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<u8>>(64);
     std::thread::spawn(move || {
         let mut stdin = std::io::stdin();

@@ -66,7 +66,11 @@ enum Link {
 }
 
 /// Run `board` with USART0 bridged to a new pty whose path is printed on stderr.
-pub(super) fn run(board: &mut Atmega328p, opts: &Options, mut world: Option<&mut super::wired::Wired>) -> Result<End> {
+pub(super) fn run(
+    board: &mut Atmega328p,
+    opts: &Options,
+    mut world: Option<&mut super::wired::Wired>,
+) -> Result<End> {
     let Options { limit, stop_pc, clock, speed, reset_on_open } = *opts;
     let pair = nix::pty::openpty(None, None).context("creating a pseudo-terminal")?;
     // Raw: no echo, no CR/LF translation, no line buffering; bytes pass as the firmware sends them.
