@@ -159,6 +159,9 @@ impl Board for Rig {
     }
     fn reset(&mut self) {
         self.board.reset();
+        // Edges from before the reset carry cycles of the old count; the world reads the pins afresh.
+        self.collect_edges();
+        self.fresh.clear();
         self.next_tick = self.board.cycles().saturating_add(self.tick_cycles);
         if let Some(world) = self.world.as_mut() {
             // A world that cannot re-wire after a reset leaves the inputs as they were.

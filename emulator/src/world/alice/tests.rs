@@ -266,3 +266,40 @@ fn the_wired_world_judges_each_marked_cycle_as_the_paper_does() {
     assert_eq!(m["world_reward"], (39.0 - hits) - hits);
     assert_eq!(m["contacts"], 1.0);
 }
+
+#[test]
+fn a_board_reset_leaves_alice_where_she_is_and_her_clock_running() {
+    for board in wired_boards() {
+        let mcu = board.mcu();
+        let world = AliceWired::new(Maze::new(MazeKind::X), AlicePins::for_mcu(mcu), 3);
+        let mut rig = Rig::wired(board, Box::new(world)).unwrap();
+        let hz = rig.cycle_hz();
+        rig.run_until(hz).unwrap();
+        rig.reset();
+        // The reset stops the motors (the pins are inputs again) until the firmware drives them.
+        rig.run_until(hz).unwrap();
+        let m: std::collections::HashMap<_, _> =
+            rig.world().unwrap().metrics().into_iter().collect();
+        assert!((1.99..2.01).contains(&m["seconds"]), "{mcu:?}: {m:?}");
+        assert!((79.0..81.0).contains(&m["y_mm"]), "{mcu:?}: {m:?}");
+        assert!((1.99..2.0).contains(&m["forward_s"]), "{mcu:?}: {m:?}");
+    }
+}
+
+#[test]
+fn an_edge_stamped_after_now_does_not_run_the_world_ahead() {
+    use crate::board::{Pin, PinEdge, PortName};
+    use crate::world::WiredWorld;
+    let mut pic = Pic16f877::new();
+    let mut world = AliceWired::new(Maze::new(MazeKind::X), AlicePins::default(), 1);
+    world.attach(&mut pic).unwrap();
+    // A stale count (from before a reset) puts an edge 10 s ahead of the tick's time.
+    let stale = PinEdge {
+        cycle: 10_000_000,
+        pin: Pin::new(PortName::B, 0),
+        high: true,
+    };
+    world.tick(&mut pic, 0.005, &[stale]).unwrap();
+    let m: std::collections::HashMap<_, _> = world.metrics().into_iter().collect();
+    assert!((m["seconds"] - 0.005).abs() < 1e-9, "{m:?}");
+}

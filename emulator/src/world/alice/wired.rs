@@ -215,10 +215,13 @@ impl WiredWorld for AliceWired {
         edges: &[PinEdge],
     ) -> Result<(), EmuError> {
         let hz = board.cycle_hz().max(1) as f64;
+        let now = self.offset_s + now_s;
         let motor_pins = self.pins.motor_pins();
         for e in edges {
+            // No change happens after now: an edge stamped later (a stale count) is taken as now.
+            let at = (self.offset_s + e.cycle as f64 / hz).min(now);
             if Some(e.pin) == self.pins.step_marker {
-                self.marker(self.offset_s + e.cycle as f64 / hz);
+                self.marker(at);
                 continue;
             }
             let Some(i) = motor_pins.iter().position(|p| *p == e.pin) else {
@@ -227,11 +230,11 @@ impl WiredWorld for AliceWired {
             if self.levels[i] == e.high {
                 continue;
             }
-            self.run_to(self.offset_s + e.cycle as f64 / hz);
+            self.run_to(at);
             self.levels[i] = e.high;
             self.apply_levels();
         }
-        self.run_to(self.offset_s + now_s);
+        self.run_to(now);
         self.set_sensors(board)
     }
 
