@@ -5,8 +5,8 @@
 //!   forward), 1 turn left (left wheel back, right forward), 2 turn right (left forward, right back),
 //!   held for one cycle of [`CYCLE_S`] = 200 ms.
 //! * Observation: the four sensor voltages after the cycle, [`Observation::Sensors`] in channel order
-//!   (front, front-left, front-right, rear). [`state_of`](super::ir::state_of) turns them into compact-q's
-//!   16 states.
+//!   (front, front-left, front-right, rear). [`state_of`](super::ir::state_of) turns them into the 16
+//!   combinations of obstacle bits, [`compact_q_state`](super::ir::compact_q_state) into compact-q's 15.
 //! * Reward (paper, eq. 11, with compact-q's thresholds): -1 when a front sensor reads "too close"
 //!   after the cycle (8-bit ADC >= 154, about 10 mm), else +1 for a forward move, else 0. A maximum of
 //!   300 a minute.

@@ -158,6 +158,21 @@ pub fn state_of(readings: &[f64; SENSORS]) -> usize {
         .sum()
 }
 
+/// compact-q's 15 states: [`state_of`] with the state where all four sensors see a wall (15, which the
+/// paper notes cannot happen for long) folded into the one where the three front sensors do (7), as
+/// firmware/compact-q/cq_main.c does. 0..15.
+pub fn compact_q_state(readings: &[f64; SENSORS]) -> usize {
+    match state_of(readings) {
+        ALL_BLOCKED => FRONT_BLOCKED,
+        s => s,
+    }
+}
+
+/// All four state bits set.
+const ALL_BLOCKED: usize = 15;
+/// The three front bits set.
+const FRONT_BLOCKED: usize = 7;
+
 /// Whether a front sensor reads "too close" (compact-q's punishment).
 pub fn too_close(readings: &[f64; SENSORS]) -> bool {
     Sensor::ALL

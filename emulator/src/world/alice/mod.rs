@@ -28,7 +28,7 @@ pub use direct::{
     ACTIONS, AliceEnv, CYCLE_S, CYCLES_PER_MINUTE, FORWARD, TURN_LEFT, TURN_RIGHT, reflex,
 };
 pub use drive::WheelDrive;
-pub use ir::{Sensor, state_of, too_close};
+pub use ir::{Sensor, compact_q_state, state_of, too_close};
 pub use maze::{Maze, MazeKind, Pose};
 pub use robot::Alice;
 pub use wired::{AlicePins, AliceWired};
