@@ -15,7 +15,7 @@ use tether_emulator::world::alice::{
 /// sensor sees a wall, then turn away from it), or `forward`. Each minute prints the paper's reward
 /// sum (+1 a forward cycle, -1 a cycle ending too close to a wall; 300 at most).
 ///
-/// With --device emulated:pic16f877:<image.hex> (or emulated:atmega328p:<image>) the firmware drives
+/// With --device emulated:pic16f877:IMAGE.hex (or emulated:atmega328p:IMAGE) the firmware drives
 /// her: its motor pins (port B bits 0..3: left forward, left back, right forward, right back) move her
 /// wheels and her four IR sensors (front, front-left, front-right, rear) are on ADC channels 0..3, as
 /// compact-q's pin map has them. Nothing is sent to the firmware: an image that waits for a host's
@@ -36,8 +36,8 @@ pub struct Cmd {
     /// Seed of the sensor noise, the wheel jitter and the random policy.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Firmware to drive her instead of a policy: emulated:pic16f877:<image.hex> or
-    /// emulated:atmega328p:<image>.
+    /// Firmware to drive her instead of a policy: emulated:pic16f877:IMAGE.hex or
+    /// emulated:atmega328p:IMAGE.
     #[arg(long, value_name = "emulated:MCU:IMAGE")]
     device: Option<String>,
     /// Width of the picture in characters.
