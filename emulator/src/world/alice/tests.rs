@@ -98,14 +98,6 @@ fn reward_per_minute(
 fn a_random_policy_earns_far_less_than_a_reflex_in_both_mazes() {
     const MINUTES: u64 = 5;
     const SEEDS: u64 = 4;
-    let reflex = |r: &[f64; 4]| {
-        let s = state_of(r);
-        match (s & 1 != 0, s & 2 != 0, s & 4 != 0) {
-            (false, false, false) => FORWARD,
-            (_, true, false) => TURN_RIGHT,
-            _ => TURN_LEFT,
-        }
-    };
     for (kind, random_range, reflex_min) in [
         (MazeKind::X, -45.0..15.0, 250.0),
         (MazeKind::H, -150.0..-100.0, -10.0),
@@ -241,4 +233,73 @@ fn the_wired_world_puts_the_sensor_voltages_on_the_adc() {
     let before = *on_adc;
     crate::world::WiredWorld::tick(&mut world, &mut pic, 0.005, &[]).unwrap();
     assert_ne!(pic.io().adc.inputs, before);
+}
+
+#[test]
+fn the_wired_world_judges_each_marked_cycle_as_the_paper_does() {
+    use crate::board::{Pin, PinEdge, PortName};
+    use crate::world::WiredWorld;
+    let mut pic = Pic16f877::new();
+    pic.set_config(PIC_CONFIG);
+    let mut world = AliceWired::new(Maze::new(MazeKind::X), AlicePins::default(), 4);
+    world.attach(&mut pic).unwrap();
+    let edge = |cycle, bit, high| PinEdge {
+        cycle,
+        pin: Pin::new(PortName::B, bit),
+        high,
+    };
+    // Both motors forward from the start; the marker toggles every 200 ms (200,000 PIC cycles) for 40
+    // cycles, ticked once a cycle as a coarse rig would.
+    let mut marker = false;
+    let mut first = vec![edge(0, 0, true), edge(0, 2, true)];
+    for k in 1..=40u64 {
+        marker = !marker;
+        let mut edges = std::mem::take(&mut first);
+        edges.push(edge(k * 200_000, 4, marker));
+        world.tick(&mut pic, k as f64 * CYCLE_S, &edges).unwrap();
+    }
+    assert_eq!(world.steps(), 40);
+    // 39 judged cycles (the first toggle opens the first): the same +1s then -1s as the direct front.
+    let m: std::collections::HashMap<_, _> = world.metrics().into_iter().collect();
+    let hits = m["world_hits"];
+    assert!((16.0..=19.0).contains(&hits), "{m:?}");
+    assert_eq!(m["world_reward"], (39.0 - hits) - hits);
+    assert_eq!(m["contacts"], 1.0);
+}
+
+#[test]
+fn a_board_reset_leaves_alice_where_she_is_and_her_clock_running() {
+    for board in wired_boards() {
+        let mcu = board.mcu();
+        let world = AliceWired::new(Maze::new(MazeKind::X), AlicePins::for_mcu(mcu), 3);
+        let mut rig = Rig::wired(board, Box::new(world)).unwrap();
+        let hz = rig.cycle_hz();
+        rig.run_until(hz).unwrap();
+        rig.reset();
+        // The reset stops the motors (the pins are inputs again) until the firmware drives them.
+        rig.run_until(hz).unwrap();
+        let m: std::collections::HashMap<_, _> =
+            rig.world().unwrap().metrics().into_iter().collect();
+        assert!((1.99..2.01).contains(&m["seconds"]), "{mcu:?}: {m:?}");
+        assert!((79.0..81.0).contains(&m["y_mm"]), "{mcu:?}: {m:?}");
+        assert!((1.99..2.0).contains(&m["forward_s"]), "{mcu:?}: {m:?}");
+    }
+}
+
+#[test]
+fn an_edge_stamped_after_now_does_not_run_the_world_ahead() {
+    use crate::board::{Pin, PinEdge, PortName};
+    use crate::world::WiredWorld;
+    let mut pic = Pic16f877::new();
+    let mut world = AliceWired::new(Maze::new(MazeKind::X), AlicePins::default(), 1);
+    world.attach(&mut pic).unwrap();
+    // A stale count (from before a reset) puts an edge 10 s ahead of the tick's time.
+    let stale = PinEdge {
+        cycle: 10_000_000,
+        pin: Pin::new(PortName::B, 0),
+        high: true,
+    };
+    world.tick(&mut pic, 0.005, &[stale]).unwrap();
+    let m: std::collections::HashMap<_, _> = world.metrics().into_iter().collect();
+    assert!((m["seconds"] - 0.005).abs() < 1e-9, "{m:?}");
 }
