@@ -12,6 +12,7 @@
 //! A world knows pins, voltages and pulse widths, never opcodes or learners. Every world is
 //! deterministic for its seed.
 
+pub mod crawler;
 pub mod env;
 pub mod frozen_lake;
 pub mod rig;
