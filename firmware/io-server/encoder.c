@@ -11,10 +11,24 @@
 static volatile int32_t counts[ENCODER_MAX];
 static volatile int8_t steps[ENCODER_MAX] = {1, 1};
 
+#if defined(ENCODER_QUADRATURE)
+/* Quadrature build: channel B of encoder 0 on PD3 gives the direction at
+ * each change of A (forward when A and B differ just after it), so every
+ * change of A counts +1 or -1: 2 counts per pulse.  Encoder 1 is absent. */
+#define ENCODER_B_BIT PD3
+ISR(INT0_vect)
+{
+    uint8_t p = PIND;
+    uint8_t a = (uint8_t)((p >> ENCODER_INT0_BIT) & 1u);
+    uint8_t b = (uint8_t)((p >> ENCODER_B_BIT) & 1u);
+    counts[0] += (a != b) ? 1 : -1;
+}
+#else
 ISR(INT0_vect)
 {
     counts[0] += steps[0];
 }
+#endif
 
 ISR(INT1_vect)
 {
@@ -30,6 +44,10 @@ void encoder_init(uint8_t count)
         PORTD |= (uint8_t)(1u << ENCODER_INT0_BIT);
         eicra |= (uint8_t)(1u << ISC00); /* any change */
         eimsk |= (uint8_t)(1u << INT0);
+#if defined(ENCODER_QUADRATURE)
+        DDRD &= (uint8_t)~(1u << ENCODER_B_BIT);
+        PORTD |= (uint8_t)(1u << ENCODER_B_BIT);
+#endif
     }
     if (count >= 2u) {
         DDRD &= (uint8_t)~(1u << ENCODER_INT1_BIT);

@@ -5,6 +5,10 @@
  * interrupt, up or down by the sign the robot's last action gave the wheel
  * (a single-channel encoder cannot see direction; the motor's direction bit
  * knows it).  The pins are inputs with the pull-up on.
+ *
+ * Built with -DENCODER_QUADRATURE (crawler-q), encoder 0 is a two-channel
+ * quadrature encoder instead: A on INT0 (D2), B on D3, and each change of A
+ * counts +1 forward (A != B just after it) or -1 backward; INT1 is not used.
  */
 #ifndef IO_ENCODER_H
 #define IO_ENCODER_H

@@ -10,8 +10,11 @@
 
 #include "counters.h"
 
-/* 115200 baud with U2X0 (see uart.h). */
+/* 115200 baud with U2X0 (see uart.h); a program that reuses this file at
+ * another rate defines UART_UBRR (with U2X0: F_CPU / (8 * baud) - 1). */
+#ifndef UART_UBRR
 #define UART_UBRR 16u
+#endif
 #define UART_RING_MASK (UART_RX_RING - 1u)
 
 #if (UART_RX_RING & UART_RING_MASK) != 0

@@ -1,7 +1,9 @@
 /*
- * robots/qbert.h - pin map of Qbert, the two-arm crawler: a shoulder and an
- * elbow servo move one arm that drags the body forward; one wheel encoder
- * on a trailing wheel measures how far it went.
+ * robots/qbert.h - pin map of Qbert, the two-arm crawler of
+ * 003_a4ae4521bd628815.txt: two servo arms (joint 0 the left arm, joint 1
+ * the right one, mirror-mounted: 120 degrees swings the left arm back and
+ * the right arm forward) drag the body forward; one wheel encoder on a
+ * trailing wheel measures how far it went.
  *
  * Pin numbers are Arduino Uno numbers (D0..D13, A0..A5 = 14..19).
  */
@@ -17,8 +19,14 @@
 #define ROBOT_SENSOR_COUNT 0u
 #define ROBOT_SENSOR_CHANNELS {0u}
 
-/** One wheel encoder on INT0 (PD2, D2). */
+/** One wheel encoder on INT0 (PD2, D2); its channel B, which crawler-q's
+ *  quadrature count reads (io-server counts A alone), on D3 (PD3). */
 #define ROBOT_ENCODER_COUNT 1u
+#define ROBOT_ENCODER_B_PIN 3u
+
+/** crawler-q's LEDs: red while it learns, green once it exploits. */
+#define ROBOT_RED_LED_PIN   7u
+#define ROBOT_GREEN_LED_PIN 8u
 
 /* Arm servos, attached at reset (servo slots 0 and 1). */
 #define ROBOT_SHOULDER_PIN 9u

@@ -1,0 +1,216 @@
+//! The committed crawler-q image (firmware/images/atmega328p/crawler-q.elf) in the emulated ATmega328P,
+//! wired through a `Rig` to the Qbert crawler world: it learns for 400 actions with its red LED on,
+//! streams its Q-table over the 9600-baud UART as QTableChunk frames, then turns green and crawls
+//! forward with the cycle it learned.
+
+use tether_emulator::avr::Atmega328p;
+use tether_emulator::board::Board;
+use tether_emulator::image::{Image, MemoryLimits};
+use tether_emulator::world::Rig;
+use tether_emulator::world::crawler::task::{LEARNING_ACTIONS, policy_cycle};
+use tether_emulator::world::crawler::{Conditions, CrawlerWorld, Surface};
+use tether_protocol::{Body, Envelope, HostDecoder, MAX_FRAME, encode};
+use tether_tests::repo_root;
+
+const HZ: u64 = 16_000_000;
+/// Cycles run between two looks at the UART and the LEDs: 50 ms.
+const CHUNK: u64 = HZ / 20;
+/// Bytes of the table: 16 int32 cells.
+const TABLE_BYTES: usize = 64;
+/// The firmware's action period, ms.
+const PERIOD_MS: u64 = 723;
+
+struct Dev {
+    rig: Rig,
+    decoder: HostDecoder,
+    frames: Vec<(u64, Envelope)>,
+    undecodable: usize,
+}
+
+impl Dev {
+    fn new(c: Conditions, seed: u64, adc0_volts: f64) -> Self {
+        let path = repo_root().join("firmware/images/atmega328p/crawler-q.elf");
+        let image = Image::load(&path, MemoryLimits::ATMEGA328P).unwrap_or_else(|e| {
+            panic!(
+                "{}: {e} (build it: make -C firmware/crawler-q images)",
+                path.display()
+            )
+        });
+        let mut board = Atmega328p::new();
+        board.load_flash(&image.flash).unwrap();
+        Board::set_adc_voltage(&mut board, 0, adc0_volts).unwrap();
+        let world = CrawlerWorld::new(c, seed).unwrap();
+        let rig = Rig::wired(Box::new(board), Box::new(world)).unwrap();
+        Self {
+            rig,
+            decoder: HostDecoder::new(),
+            frames: Vec::new(),
+            undecodable: 0,
+        }
+    }
+
+    fn world(&self) -> &CrawlerWorld {
+        self.rig
+            .world()
+            .unwrap()
+            .as_any()
+            .downcast_ref::<CrawlerWorld>()
+            .unwrap()
+    }
+
+    fn run_until(&mut self, cycle: u64) {
+        let mut out = Vec::new();
+        let mut edges = Vec::new();
+        while self.rig.cycles() < cycle {
+            let to = (self.rig.cycles() + CHUNK).min(cycle);
+            self.rig.run_until(to).unwrap();
+            self.rig.drain_uart_output(&mut out);
+            self.rig.drain_pin_edges(&mut edges);
+            edges.clear();
+            for (c, b) in out.drain(..) {
+                match self.decoder.push_envelope(b) {
+                    Some(Ok(env)) => self.frames.push((c, env)),
+                    Some(Err(_)) => self.undecodable += 1,
+                    None => {}
+                }
+            }
+        }
+    }
+
+    fn send(&mut self, env: &Envelope) {
+        let mut wire = [0u8; MAX_FRAME];
+        let n = encode(env, &mut wire).unwrap();
+        self.rig.push_uart_input(&wire[..n]);
+    }
+
+    /// Every complete table streamed so far, in order (pairs of chunks at offsets 0 and 32).
+    fn tables(&self) -> Vec<[i32; 16]> {
+        let mut tables = Vec::new();
+        let mut bytes = [0u8; TABLE_BYTES];
+        for (_, env) in &self.frames {
+            if let Body::QTableChunk {
+                offset,
+                total,
+                values,
+            } = &env.body
+            {
+                assert_eq!(usize::from(*total), TABLE_BYTES);
+                let at = usize::from(*offset);
+                bytes[at..at + values.len()].copy_from_slice(values);
+                if at + values.len() == TABLE_BYTES {
+                    tables.push(cells(&bytes));
+                }
+            }
+        }
+        tables
+    }
+}
+
+fn cells(bytes: &[u8; TABLE_BYTES]) -> [i32; 16] {
+    std::array::from_fn(|i| {
+        i32::from_le_bytes([
+            bytes[4 * i],
+            bytes[4 * i + 1],
+            bytes[4 * i + 2],
+            bytes[4 * i + 3],
+        ])
+    })
+}
+
+fn greedy(table: &[i32; 16]) -> [usize; 4] {
+    std::array::from_fn(|s| {
+        let row = &table[4 * s..4 * s + 4];
+        (0..4).fold(0, |best, a| if row[a] > row[best] { a } else { best })
+    })
+}
+
+#[test]
+fn crawler_q_learns_a_forward_cycle_on_linoleum_and_streams_its_table() {
+    let mut dev = Dev::new(Conditions::flat(Surface::Linoleum), 1, 0.0);
+    dev.run_until(HZ);
+    let (_, first) = &dev.frames[0];
+    match &first.body {
+        Body::Identity { firmware, .. } => assert_eq!(firmware.as_str(), "crawler-q"),
+        other => panic!("first frame {other:?}"),
+    }
+    assert_eq!(
+        dev.tables(),
+        vec![[0; 16]],
+        "the empty table comes right after Identity"
+    );
+    assert_eq!(dev.world().leds(), (true, false), "red while learning");
+    assert!(
+        (dev.rig.uart_baud() - 9615.0).abs() < 1.0,
+        "9600 baud: {}",
+        dev.rig.uart_baud()
+    );
+
+    // Ask for part of the table mid-run; a read past its end is refused.
+    dev.run_until(20 * HZ);
+    dev.send(&Envelope {
+        seq: 250,
+        body: Body::QTableRead { offset: 8, len: 8 },
+    });
+    dev.send(&Envelope {
+        seq: 251,
+        body: Body::QTableRead { offset: 60, len: 8 },
+    });
+    dev.run_until(21 * HZ);
+    let replies: Vec<&Body> = dev
+        .frames
+        .iter()
+        .filter(|(_, e)| e.seq >= 250)
+        .map(|(_, e)| &e.body)
+        .collect();
+    assert!(
+        matches!(replies[0], Body::QTableChunk { offset: 8, total: 64, values } if values.len() == 8),
+        "{replies:?}"
+    );
+    assert!(matches!(replies[1], Body::Error { .. }), "{replies:?}");
+
+    // 400 actions of 723 ms, plus the table's 83 ms on the wire every 4 actions.
+    let expected_s = (LEARNING_ACTIONS as u64 * PERIOD_MS + LEARNING_ACTIONS as u64 / 4 * 83) / 1000;
+    let mut learning_s = 0;
+    for s in 21..expected_s + 10 {
+        dev.run_until(s * HZ);
+        if dev.world().leds() == (false, true) {
+            learning_s = s;
+            break;
+        }
+        assert_eq!(dev.world().leds(), (true, false), "red until done, at {s} s");
+    }
+    assert!(learning_s + 3 >= expected_s, "green after {learning_s} s, expected about {expected_s} s");
+    let tables = dev.tables();
+    // The empty table, one every 4 actions, and the final one.
+    assert_eq!(
+        tables.len(),
+        1 + LEARNING_ACTIONS / 4 + 1,
+        "tables streamed"
+    );
+    let last = *tables.last().unwrap();
+    let policy = greedy(&last);
+    println!("crawler-q on linoleum: table {last:?}, policy {policy:?}");
+    assert_eq!(
+        (policy[0], policy[2]),
+        (2, 3),
+        "the paper's paddle of the right arm: {policy:?}"
+    );
+    for start in 0..4 {
+        assert!(
+            policy_cycle(&policy, start).len() >= 2,
+            "{policy:?} stops moving from {start}"
+        );
+    }
+    assert!(
+        last[2] > 0 && last[2 * 4 + 3] > 0,
+        "the cycle's values are positive: {last:?}"
+    );
+    assert_eq!(dev.undecodable, 0);
+
+    // Exploiting: forward, about as fast as the world says the cycle goes.
+    let d0 = dev.world().body().distance_m();
+    dev.run_until((learning_s + 20) * HZ);
+    let moved = dev.world().body().distance_m() - d0;
+    assert!(moved > 0.2, "20 s of the learned cycle moved {moved} m");
+    assert!(dev.world().bad_pulses() == 0 && dev.world().max_encoder_lag() < 20);
+}
