@@ -100,50 +100,25 @@ impl CrawlerLearner {
     }
 
     /// The same learner for another arm-position table (a crawler with more positions).
-    pub fn with_shape(
-        states: usize,
-        actions: usize,
-        config: CrawlerConfig,
-        seed: u64,
-    ) -> Result<Self, LearnError> {
+    pub fn with_shape(states: usize, actions: usize, config: CrawlerConfig, seed: u64) -> Result<Self, LearnError> {
         let bad = |name, value, why| Err(LearnError::BadParameter { name, value, why });
         if !(config.alpha > 0.0 && config.alpha <= 1.0) {
             return bad("alpha", config.alpha, "the learning rate must be in (0, 1]");
         }
         if !(config.gamma >= 0.0 && config.gamma < 1.0) {
-            return bad(
-                "gamma",
-                config.gamma,
-                "the discount must be in [0, 1): the crawler's run never ends",
-            );
+            return bad("gamma", config.gamma, "the discount must be in [0, 1): the crawler's run never ends");
         }
         if !(config.no_move_penalty.is_finite() && config.no_move_penalty <= 0.0) {
-            return bad(
-                "no_move_penalty",
-                config.no_move_penalty,
-                "the penalty must be a finite number <= 0",
-            );
+            return bad("no_move_penalty", config.no_move_penalty, "the penalty must be a finite number <= 0");
         }
         if !(config.no_move_below.is_finite() && config.no_move_below >= 0.0) {
-            return bad(
-                "no_move_below",
-                config.no_move_below,
-                "the no-move threshold must be finite and >= 0",
-            );
+            return bad("no_move_below", config.no_move_below, "the no-move threshold must be finite and >= 0");
         }
         if !config.init.is_finite() {
-            return bad(
-                "init",
-                config.init,
-                "the initial value must be a finite number",
-            );
+            return bad("init", config.init, "the initial value must be a finite number");
         }
         if states == 0 || actions == 0 {
-            return bad(
-                "states",
-                states as f64,
-                "a table needs at least one state and one action",
-            );
+            return bad("states", states as f64, "a table needs at least one state and one action");
         }
         Ok(Self {
             config,
@@ -177,9 +152,7 @@ impl CrawlerLearner {
 
     /// The greedy action of every state.
     pub fn policy(&self) -> Vec<usize> {
-        (0..self.table.states)
-            .map(|s| self.table.argmax(s))
-            .collect()
+        (0..self.table.states).map(|s| self.table.argmax(s)).collect()
     }
 }
 
@@ -208,11 +181,7 @@ impl Learner for CrawlerLearner {
         check_bounds(self.shape(), t.state, Some(t.action))?;
         check_bounds(self.shape(), t.next_state, None)?;
         if !t.reward.is_finite() {
-            return Err(LearnError::BadParameter {
-                name: "reward",
-                value: t.reward,
-                why: "rewards must be finite",
-            });
+            return Err(LearnError::BadParameter { name: "reward", value: t.reward, why: "rewards must be finite" });
         }
         if self.done() {
             self.last_action = Some(t.action);
@@ -223,17 +192,9 @@ impl Learner for CrawlerLearner {
             reward += self.config.no_move_penalty;
             self.penalties += 1;
         }
-        let future = if t.terminal {
-            0.0
-        } else {
-            self.table.max(t.next_state)
-        };
+        let future = if t.terminal { 0.0 } else { self.table.max(t.next_state) };
         let old = self.table.get(t.state, t.action);
-        self.table.set(
-            t.state,
-            t.action,
-            old + self.config.alpha * (reward + self.config.gamma * future - old),
-        );
+        self.table.set(t.state, t.action, old + self.config.alpha * (reward + self.config.gamma * future - old));
         self.last_action = Some(t.action);
         self.steps += 1;
         Ok(())
@@ -248,22 +209,15 @@ impl Learner for CrawlerLearner {
             last_action: self.last_action,
             penalties: self.penalties,
         };
-        serde_json::to_value(saved).map_err(|e| LearnError::BadSave {
-            learner: NAME,
-            reason: e.to_string(),
-        })
+        serde_json::to_value(saved).map_err(|e| LearnError::BadSave { learner: NAME, reason: e.to_string() })
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError> {
-        let bad = |reason: String| LearnError::BadSave {
-            learner: NAME,
-            reason,
-        };
+        let bad = |reason: String| LearnError::BadSave { learner: NAME, reason };
         let s: Saved = serde_json::from_value(saved.clone()).map_err(|e| bad(e.to_string()))?;
         if s.learner != NAME {
             return Err(bad(format!("it was saved by {:?}", s.learner)));
         }
-        if (s.table.states, s.table.actions) != self.shape()
-            || s.table.values.len() != s.table.states * s.table.actions
+        if (s.table.states, s.table.actions) != self.shape() || s.table.values.len() != s.table.states * s.table.actions
         {
             return Err(bad(format!(
                 "its table is {} x {}, this learner's is {} x {}",
@@ -303,13 +257,7 @@ mod tests {
             let step = env.step(a).unwrap();
             let next = step.observation.discrete().unwrap();
             learner
-                .learn(&Transition {
-                    state: s,
-                    action: a,
-                    reward: step.reward,
-                    next_state: next,
-                    terminal: false,
-                })
+                .learn(&Transition { state: s, action: a, reward: step.reward, next_state: next, terminal: false })
                 .unwrap();
             s = next;
         }
@@ -331,10 +279,7 @@ mod tests {
         assert!(learner.done() && learner.penalties() > 0);
         let policy: [usize; 4] = learner.policy().try_into().unwrap();
         let cycle = policy_cycle(&policy, 0);
-        assert!(
-            cycle.len() >= 2,
-            "the policy {policy:?} settles in {cycle:?}"
-        );
+        assert!(cycle.len() >= 2, "the policy {policy:?} settles in {cycle:?}");
         // Once done, the table is left as learned.
         let before = learner.table();
         learn(&mut env, &mut learner, 20);
@@ -344,19 +289,9 @@ mod tests {
     #[test]
     fn a_repeated_action_that_does_not_move_is_punished() {
         let mut l = CrawlerLearner::new(CrawlerConfig::default(), 0).unwrap();
-        let t = Transition {
-            state: 0,
-            action: 0,
-            reward: 0.0,
-            next_state: 0,
-            terminal: false,
-        };
+        let t = Transition { state: 0, action: 0, reward: 0.0, next_state: 0, terminal: false };
         l.learn(&t).unwrap();
-        assert_eq!(
-            l.table().unwrap().get(0, 0),
-            0.0,
-            "the first time is no repeat"
-        );
+        assert_eq!(l.table().unwrap().get(0, 0), 0.0, "the first time is no repeat");
         l.learn(&t).unwrap();
         assert_eq!(l.table().unwrap().get(0, 0), -500.0);
         let moved = Transition { reward: 100.0, ..t };
@@ -367,53 +302,20 @@ mod tests {
     #[test]
     fn bad_input_is_an_error() {
         let bad = |c: CrawlerConfig| CrawlerLearner::new(c, 0).is_err();
-        assert!(bad(CrawlerConfig {
-            alpha: 0.0,
-            ..CrawlerConfig::default()
-        }));
-        assert!(bad(CrawlerConfig {
-            gamma: 1.0,
-            ..CrawlerConfig::default()
-        }));
-        assert!(bad(CrawlerConfig {
-            no_move_penalty: 5.0,
-            ..CrawlerConfig::default()
-        }));
-        assert!(bad(CrawlerConfig {
-            no_move_below: f64::NAN,
-            ..CrawlerConfig::default()
-        }));
+        assert!(bad(CrawlerConfig { alpha: 0.0, ..CrawlerConfig::default() }));
+        assert!(bad(CrawlerConfig { gamma: 1.0, ..CrawlerConfig::default() }));
+        assert!(bad(CrawlerConfig { no_move_penalty: 5.0, ..CrawlerConfig::default() }));
+        assert!(bad(CrawlerConfig { no_move_below: f64::NAN, ..CrawlerConfig::default() }));
         let mut l = CrawlerLearner::new(CrawlerConfig::default(), 0).unwrap();
         assert!(matches!(l.select(4), Err(LearnError::BadState { .. })));
-        let t = Transition {
-            state: 0,
-            action: 4,
-            reward: 0.0,
-            next_state: 1,
-            terminal: false,
-        };
+        let t = Transition { state: 0, action: 4, reward: 0.0, next_state: 1, terminal: false };
         assert!(matches!(l.learn(&t), Err(LearnError::BadAction { .. })));
-        let t = Transition {
-            state: 0,
-            action: 1,
-            reward: f64::INFINITY,
-            next_state: 1,
-            terminal: false,
-        };
+        let t = Transition { state: 0, action: 1, reward: f64::INFINITY, next_state: 1, terminal: false };
         assert!(l.learn(&t).is_err());
-        assert!(matches!(
-            l.load(&serde_json::json!({"learner": "x"})),
-            Err(LearnError::BadSave { .. })
-        ));
+        assert!(matches!(l.load(&serde_json::json!({"learner": "x"})), Err(LearnError::BadSave { .. })));
         let cfg: Result<CrawlerConfig, _> = serde_json::from_str(r#"{"alpha": 0.5, "beta": 1}"#);
         assert!(cfg.is_err(), "unknown fields are refused");
         let cfg: CrawlerConfig = serde_json::from_str(r#"{"gamma": 0.5}"#).unwrap();
-        assert_eq!(
-            cfg,
-            CrawlerConfig {
-                gamma: 0.5,
-                ..CrawlerConfig::default()
-            }
-        );
+        assert_eq!(cfg, CrawlerConfig { gamma: 0.5, ..CrawlerConfig::default() });
     }
 }

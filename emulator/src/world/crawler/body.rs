@@ -154,8 +154,7 @@ impl Body {
         let robot_normal = ROBOT_MASS_KG * G * slope.cos();
         let foot_grip = c.foot_mu() * FOOT_LOAD_SHARE * robot_normal;
         let grip = c.surface.grip();
-        let resist = grip.rolling * WHEEL_LOAD_SHARE * robot_normal
-            + grip.sled_mu * c.sled_kg() * G * slope.cos();
+        let resist = grip.rolling * WHEEL_LOAD_SHARE * robot_normal + grip.sled_mu * c.sled_kg() * G * slope.cos();
         // Gravity along the direction of travel: positive pulls forward (downhill).
         let pull = -(ROBOT_MASS_KG + c.sled_kg()) * G * slope.sin();
         let stroking = [du[0] < 0.0, du[1] < 0.0];
@@ -166,15 +165,8 @@ impl Body {
         // Strokes: the rigid leg plants its foot and pushes; the feet slip as the load nears their grip.
         let strokes = stroking.iter().filter(|s| **s).count();
         if strokes > 0 {
-            let sweep = (0..2)
-                .filter(|i| stroking[*i])
-                .map(|i| -du[i])
-                .fold(0.0, f64::max);
-            let footing = (0..2)
-                .filter(|i| stroking[*i])
-                .map(|i| self.footing[i])
-                .sum::<f64>()
-                / strokes as f64;
+            let sweep = (0..2).filter(|i| stroking[*i]).map(|i| -du[i]).fold(0.0, f64::max);
+            let footing = (0..2).filter(|i| stroking[*i]).map(|i| self.footing[i]).sum::<f64>() / strokes as f64;
             let push_grip = foot_grip * strokes as f64;
             let load = resist + FOLD_DRAG_SHARE * foot_grip * (2 - strokes) as f64 - pull;
             let gain = if load >= 0.0 {
@@ -201,8 +193,7 @@ impl Body {
             }
             let other = 1 - i;
             let other_arm = if other == 0 { Arm::Left } else { Arm::Right };
-            let anchored = stroking[other]
-                || (!reaching[other] && other_arm.forward_deg(self.angle[other]) < 0.0);
+            let anchored = stroking[other] || (!reaching[other] && other_arm.forward_deg(self.angle[other]) < 0.0);
             if anchored {
                 continue;
             }

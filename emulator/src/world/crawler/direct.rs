@@ -27,18 +27,10 @@ impl CrawlerEnv {
     /// The crawler in `conditions`; `seed` drives the footing of each stroke.
     pub fn new(conditions: Conditions, seed: u64) -> Result<Self, EnvError> {
         if let Some(reason) = conditions.invalid() {
-            return Err(EnvError::BadConfig {
-                env: "qbert-crawler",
-                reason,
-            });
+            return Err(EnvError::BadConfig { env: "qbert-crawler", reason });
         }
         let body = Body::new(conditions, Rng::new(seed).fork(FOOTING_STREAM));
-        let mut env = Self {
-            body,
-            seed,
-            counts: 0,
-            steps: 0,
-        };
+        let mut env = Self { body, seed, counts: 0, steps: 0 };
         env.reset();
         Ok(env)
     }
@@ -97,22 +89,13 @@ impl Env for CrawlerEnv {
     }
     fn step(&mut self, action: usize) -> Result<Step, EnvError> {
         let Some((arm, deg)) = ACTION_TABLE.get(action).copied() else {
-            return Err(EnvError::BadAction {
-                env: self.name(),
-                action,
-                count: ACTIONS,
-            });
+            return Err(EnvError::BadAction { env: self.name(), action, count: ACTIONS });
         };
         let before = self.counts;
         self.body.command(arm, deg);
         self.settle(ACTION_PERIOD_S);
         self.steps += 1;
         let reward = (self.counts - before) as f64 / ACTION_PERIOD_S;
-        Ok(Step {
-            observation: Observation::Discrete(self.state()),
-            reward,
-            terminated: false,
-            truncated: false,
-        })
+        Ok(Step { observation: Observation::Discrete(self.state()), reward, terminated: false, truncated: false })
     }
 }

@@ -82,16 +82,7 @@ mod tests {
     #[test]
     fn forward_is_a_leading_b_and_a_revolution_is_2400_quarters() {
         let seq: Vec<_> = (0..5).map(levels).collect();
-        assert_eq!(
-            seq,
-            vec![
-                (false, false),
-                (true, false),
-                (true, true),
-                (false, true),
-                (false, false)
-            ]
-        );
+        assert_eq!(seq, vec![(false, false), (true, false), (true, true), (false, true), (false, false)]);
         let rev = std::f64::consts::TAU * WHEEL_RADIUS_M;
         assert_eq!(quarter_of(rev * 1.000_001), QUARTERS_PER_REV);
         assert_eq!(counts_of(QUARTERS_PER_REV), COUNTS_PER_REV);

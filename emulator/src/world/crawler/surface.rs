@@ -42,13 +42,8 @@ pub struct Grip {
 
 impl Surface {
     /// Every surface, in the paper's table order.
-    pub const ALL: [Surface; 5] = [
-        Surface::Linoleum,
-        Surface::Carpet,
-        Surface::Concrete,
-        Surface::Track,
-        Surface::Turf,
-    ];
+    pub const ALL: [Surface; 5] =
+        [Surface::Linoleum, Surface::Carpet, Surface::Concrete, Surface::Track, Surface::Turf];
 
     /// The name used in experiment files and reports (`linoleum`, `rubber-track` is `track`).
     pub const fn name(self) -> &'static str {
@@ -64,41 +59,19 @@ impl Surface {
     /// The assumed coefficients (see the module docs).
     pub const fn grip(self) -> Grip {
         match self {
-            Surface::Linoleum => Grip {
-                foot_mu: 0.95,
-                rolling: 0.03,
-                sled_mu: 0.32,
-                footing_spread: 0.05,
-                traction: 1.0,
-            },
-            Surface::Carpet => Grip {
-                foot_mu: 0.85,
-                rolling: 0.08,
-                sled_mu: 0.45,
-                footing_spread: 0.08,
-                traction: 0.75,
-            },
-            Surface::Concrete => Grip {
-                foot_mu: 0.90,
-                rolling: 0.05,
-                sled_mu: 0.40,
-                footing_spread: 0.08,
-                traction: 0.69,
-            },
-            Surface::Track => Grip {
-                foot_mu: 0.85,
-                rolling: 0.07,
-                sled_mu: 0.50,
-                footing_spread: 0.08,
-                traction: 0.73,
-            },
-            Surface::Turf => Grip {
-                foot_mu: 0.55,
-                rolling: 0.20,
-                sled_mu: 0.60,
-                footing_spread: 0.45,
-                traction: 0.20,
-            },
+            Surface::Linoleum => {
+                Grip { foot_mu: 0.95, rolling: 0.03, sled_mu: 0.32, footing_spread: 0.05, traction: 1.0 }
+            }
+            Surface::Carpet => {
+                Grip { foot_mu: 0.85, rolling: 0.08, sled_mu: 0.45, footing_spread: 0.08, traction: 0.75 }
+            }
+            Surface::Concrete => {
+                Grip { foot_mu: 0.90, rolling: 0.05, sled_mu: 0.40, footing_spread: 0.08, traction: 0.69 }
+            }
+            Surface::Track => {
+                Grip { foot_mu: 0.85, rolling: 0.07, sled_mu: 0.50, footing_spread: 0.08, traction: 0.73 }
+            }
+            Surface::Turf => Grip { foot_mu: 0.55, rolling: 0.20, sled_mu: 0.60, footing_spread: 0.45, traction: 0.20 },
         }
     }
 }
@@ -147,48 +120,28 @@ pub struct Conditions {
 impl Conditions {
     /// Flat ground of `surface`, rubber feet, no sled.
     pub const fn flat(surface: Surface) -> Self {
-        Self {
-            surface,
-            slope_deg: 0.0,
-            feet: Feet::Rubber,
-            sled_cargo_g: None,
-        }
+        Self { surface, slope_deg: 0.0, feet: Feet::Rubber, sled_cargo_g: None }
     }
 
     /// The paper's sled runs: linoleum, plastic feet, the sled with `cargo_g` grams.
     pub const fn sled(cargo_g: f64) -> Self {
-        Self {
-            surface: Surface::Linoleum,
-            slope_deg: 0.0,
-            feet: Feet::Plastic,
-            sled_cargo_g: Some(cargo_g),
-        }
+        Self { surface: Surface::Linoleum, slope_deg: 0.0, feet: Feet::Plastic, sled_cargo_g: Some(cargo_g) }
     }
 
     /// The paper's hill: concrete at `slope_deg` (6 up, -6 down).
     pub const fn hill(slope_deg: f64) -> Self {
-        Self {
-            surface: Surface::Concrete,
-            slope_deg,
-            feet: Feet::Rubber,
-            sled_cargo_g: None,
-        }
+        Self { surface: Surface::Concrete, slope_deg, feet: Feet::Rubber, sled_cargo_g: None }
     }
 
     /// Why these conditions cannot be simulated, if they cannot.
     pub fn invalid(&self) -> Option<String> {
         if !self.slope_deg.is_finite() || self.slope_deg.abs() > MAX_SLOPE_DEG {
-            return Some(format!(
-                "slope {} degrees is outside -{MAX_SLOPE_DEG}..{MAX_SLOPE_DEG}",
-                self.slope_deg
-            ));
+            return Some(format!("slope {} degrees is outside -{MAX_SLOPE_DEG}..{MAX_SLOPE_DEG}", self.slope_deg));
         }
         if let Some(g) = self.sled_cargo_g {
             let (lo, hi) = SLED_CARGO_RANGE_G;
             if !(lo..=hi).contains(&g) {
-                return Some(format!(
-                    "sled cargo {g} g is outside {lo}..{hi} g (the paper's sled)"
-                ));
+                return Some(format!("sled cargo {g} g is outside {lo}..{hi} g (the paper's sled)"));
             }
         }
         None

@@ -17,12 +17,8 @@ pub const ARM_HIGH_DEG: f64 = 120.0;
 /// that 120 degrees swings its arm back and the right one mirror-mounted:
 /// 0 = left arm back (a left stroke), 1 = left arm forward (a left reach), 2 = right arm forward (a right
 /// reach), 3 = right arm back (a right stroke).
-pub const ACTION_TABLE: [(Arm, f64); ACTIONS] = [
-    (Arm::Left, ARM_HIGH_DEG),
-    (Arm::Left, ARM_LOW_DEG),
-    (Arm::Right, ARM_HIGH_DEG),
-    (Arm::Right, ARM_LOW_DEG),
-];
+pub const ACTION_TABLE: [(Arm, f64); ACTIONS] =
+    [(Arm::Left, ARM_HIGH_DEG), (Arm::Left, ARM_LOW_DEG), (Arm::Right, ARM_HIGH_DEG), (Arm::Right, ARM_LOW_DEG)];
 /// The paper's learned policy, state by state (its Figure 7): in this numbering it paddles the right arm
 /// (states 0 and 2) while the left one stands back as an anchor, and brings the left arm back first from
 /// the states where it stands forward (1 and 3).
@@ -60,8 +56,7 @@ pub fn angle_of_pulse(width_us: f64) -> f64 {
 
 /// The state of two servo angles: bit 0 the left arm forward, bit 1 the right arm forward.
 pub fn state_of(left_deg: f64, right_deg: f64) -> usize {
-    usize::from(Arm::Left.forward_deg(left_deg) > 0.0)
-        | usize::from(Arm::Right.forward_deg(right_deg) > 0.0) << 1
+    usize::from(Arm::Left.forward_deg(left_deg) > 0.0) | usize::from(Arm::Right.forward_deg(right_deg) > 0.0) << 1
 }
 
 /// The state an action leads to from `state` (the arms are deterministic).
@@ -95,16 +90,8 @@ mod tests {
         for s in 0..STATES {
             for (a, (arm, deg)) in ACTION_TABLE.iter().enumerate() {
                 let (mut l, mut r) = (
-                    if s & 1 != 0 {
-                        ARM_LOW_DEG
-                    } else {
-                        ARM_HIGH_DEG
-                    },
-                    if s & 2 != 0 {
-                        ARM_HIGH_DEG
-                    } else {
-                        ARM_LOW_DEG
-                    },
+                    if s & 1 != 0 { ARM_LOW_DEG } else { ARM_HIGH_DEG },
+                    if s & 2 != 0 { ARM_HIGH_DEG } else { ARM_LOW_DEG },
                 );
                 assert_eq!(state_of(l, r), s);
                 match arm {

@@ -6,8 +6,8 @@ use super::body::{Arm, Body};
 use super::encoder::{Quadrature, counts_of, quarter_of};
 use super::surface::Conditions;
 use super::task::{
-    ENCODER_A_PIN, ENCODER_B_PIN, GREEN_LED_PIN, LEFT_SERVO_PIN, RED_LED_PIN, RIGHT_SERVO_PIN,
-    SERVO_PULSE_RANGE_US, angle_of_pulse,
+    ENCODER_A_PIN, ENCODER_B_PIN, GREEN_LED_PIN, LEFT_SERVO_PIN, RED_LED_PIN, RIGHT_SERVO_PIN, SERVO_PULSE_RANGE_US,
+    angle_of_pulse,
 };
 use crate::EmuError;
 use crate::board::{Board, PinEdge};
@@ -47,10 +47,7 @@ impl CrawlerWorld {
     /// The crawler in `conditions`; `seed` drives the footing of each stroke.
     pub fn new(conditions: Conditions, seed: u64) -> Result<Self, EnvError> {
         if let Some(reason) = conditions.invalid() {
-            return Err(EnvError::BadConfig {
-                env: "qbert-crawler",
-                reason,
-            });
+            return Err(EnvError::BadConfig { env: "qbert-crawler", reason });
         }
         Ok(Self {
             body: Body::new(conditions, Rng::new(seed).fork(FOOTING_STREAM)),
@@ -126,11 +123,7 @@ impl CrawlerWorld {
         self.body.command(arm, angle_of_pulse(width));
     }
 
-    fn drive_encoder(
-        &mut self,
-        board: &mut dyn Board,
-        levels: (bool, bool),
-    ) -> Result<(), EmuError> {
+    fn drive_encoder(&mut self, board: &mut dyn Board, levels: (bool, bool)) -> Result<(), EmuError> {
         board.set_pin(ENCODER_A_PIN, levels.0)?;
         board.set_pin(ENCODER_B_PIN, levels.1)
     }
@@ -147,12 +140,7 @@ impl WiredWorld for CrawlerWorld {
         let levels = self.encoder.shown_levels();
         self.drive_encoder(board, levels)
     }
-    fn tick(
-        &mut self,
-        board: &mut dyn Board,
-        now_s: f64,
-        edges: &[PinEdge],
-    ) -> Result<(), EmuError> {
+    fn tick(&mut self, board: &mut dyn Board, now_s: f64, edges: &[PinEdge]) -> Result<(), EmuError> {
         let cycles_per_us = board.cycle_hz() as f64 / 1e6;
         for e in edges {
             self.edge(e, cycles_per_us);
@@ -196,18 +184,7 @@ mod tests {
     fn pulse(pin: crate::board::Pin, start_s: f64, width_us: f64) -> [PinEdge; 2] {
         let rise = (start_s * HZ) as u64;
         let fall = rise + (width_us * 16.0) as u64;
-        [
-            PinEdge {
-                cycle: rise,
-                pin,
-                high: true,
-            },
-            PinEdge {
-                cycle: fall,
-                pin,
-                high: false,
-            },
-        ]
+        [PinEdge { cycle: rise, pin, high: true }, PinEdge { cycle: fall, pin, high: false }]
     }
 
     fn width_of(deg: f64) -> f64 {
@@ -223,11 +200,7 @@ mod tests {
         let mut a_changes = 0;
         let mut last_a = Board::pin_level(&board, ENCODER_A_PIN).unwrap();
         // Left arm back (its anchor), right arm forward, then right arm back: a reach and a stroke.
-        for (left, right) in [
-            (ARM_HIGH_DEG, ARM_LOW_DEG),
-            (ARM_HIGH_DEG, ARM_HIGH_DEG),
-            (ARM_HIGH_DEG, ARM_LOW_DEG),
-        ] {
+        for (left, right) in [(ARM_HIGH_DEG, ARM_LOW_DEG), (ARM_HIGH_DEG, ARM_HIGH_DEG), (ARM_HIGH_DEG, ARM_LOW_DEG)] {
             for _frame in 0..40 {
                 let mut edges = pulse(LEFT_SERVO_PIN, t, width_of(left)).to_vec();
                 edges.extend(pulse(RIGHT_SERVO_PIN, t + 0.003, width_of(right)));
@@ -251,22 +224,10 @@ mod tests {
             assert!((world.body().angle(Arm::Right) - right).abs() < 0.5);
         }
         assert_eq!(world.bad_pulses(), 120);
-        assert!(
-            world.body().distance_m() > 0.02,
-            "moved {} m",
-            world.body().distance_m()
-        );
-        assert_eq!(
-            i64::from(a_changes),
-            world.counts().abs(),
-            "every count is one change of A"
-        );
+        assert!(world.body().distance_m() > 0.02, "moved {} m", world.body().distance_m());
+        assert_eq!(i64::from(a_changes), world.counts().abs(), "every count is one change of A");
         assert!(world.counts() > 0);
         // The physics moves the wheel once a millisecond, the pins follow within the next 20 ticks.
-        assert!(
-            world.max_encoder_lag() < 20,
-            "lag {}",
-            world.max_encoder_lag()
-        );
+        assert!(world.max_encoder_lag() < 20, "lag {}", world.max_encoder_lag());
     }
 }
