@@ -117,3 +117,29 @@ fn the_learned_policy_crawls_everywhere_with_lower_values_uphill_and_with_heavie
     // Heavier sleds, lower values.
     assert!(s20 > s50 && s50 > s80 && s80 > s200, "sleds {s20} {s50} {s80} {s200}");
 }
+
+#[test]
+fn suspended_the_robot_learns_only_punishments() {
+    // The paper's control: hung in the air, nothing but the no-move penalties: a table of values <= 0
+    // with no forward-moving policy to speak of.
+    for seed in SEEDS {
+        let o = run(Conditions::suspended(), seed);
+        assert_eq!((o.speed, o.random), (0.0, 0.0));
+        let mut env = CrawlerEnv::new(Conditions::suspended(), seed).unwrap();
+        let mut learner = CrawlerLearner::new(CrawlerConfig::default(), seed).unwrap();
+        let mut s = env.reset().discrete().unwrap();
+        for _ in 0..LEARNING_ACTIONS {
+            let a = learner.select(s).unwrap();
+            let step = env.step(a).unwrap();
+            let next = step.observation.discrete().unwrap();
+            learner
+                .learn(&Transition { state: s, action: a, reward: step.reward, next_state: next, terminal: false })
+                .unwrap();
+            s = next;
+        }
+        let table = learner.table().unwrap();
+        assert!(table.values.iter().all(|v| *v <= 0.0), "seed {seed}: {table:?}");
+        assert!(table.values.iter().filter(|v| **v < 0.0).count() >= 4, "seed {seed}: {table:?}");
+        assert!(learner.penalties() > 0);
+    }
+}

@@ -150,6 +150,9 @@ impl Body {
             self.angle[i] += delta;
             du[i] = arm.foot_m(self.angle[i]) - before;
         }
+        if c.suspended {
+            return;
+        }
         let slope = c.slope_deg.to_radians();
         let robot_normal = ROBOT_MASS_KG * G * slope.cos();
         let foot_grip = c.foot_mu() * FOOT_LOAD_SHARE * robot_normal;

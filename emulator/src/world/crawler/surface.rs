@@ -115,22 +115,36 @@ pub struct Conditions {
     /// Cargo on the sled in grams (20 to 200), or none: no sled at all.
     #[serde(default)]
     pub sled_cargo_g: Option<f64>,
+    /// The paper's control: the robot hangs in the air, its arms move but nothing touches the ground.
+    #[serde(default)]
+    pub suspended: bool,
 }
 
 impl Conditions {
     /// Flat ground of `surface`, rubber feet, no sled.
     pub const fn flat(surface: Surface) -> Self {
-        Self { surface, slope_deg: 0.0, feet: Feet::Rubber, sled_cargo_g: None }
+        Self { surface, slope_deg: 0.0, feet: Feet::Rubber, sled_cargo_g: None, suspended: false }
     }
 
     /// The paper's sled runs: linoleum, plastic feet, the sled with `cargo_g` grams.
     pub const fn sled(cargo_g: f64) -> Self {
-        Self { surface: Surface::Linoleum, slope_deg: 0.0, feet: Feet::Plastic, sled_cargo_g: Some(cargo_g) }
+        Self {
+            surface: Surface::Linoleum,
+            slope_deg: 0.0,
+            feet: Feet::Plastic,
+            sled_cargo_g: Some(cargo_g),
+            suspended: false,
+        }
     }
 
     /// The paper's hill: concrete at `slope_deg` (6 up, -6 down).
     pub const fn hill(slope_deg: f64) -> Self {
-        Self { surface: Surface::Concrete, slope_deg, feet: Feet::Rubber, sled_cargo_g: None }
+        Self { surface: Surface::Concrete, slope_deg, feet: Feet::Rubber, sled_cargo_g: None, suspended: false }
+    }
+
+    /// The paper's control run: suspended, so no action moves the robot.
+    pub const fn suspended() -> Self {
+        Self { surface: Surface::Linoleum, slope_deg: 0.0, feet: Feet::Rubber, sled_cargo_g: None, suspended: true }
     }
 
     /// Why these conditions cannot be simulated, if they cannot.
