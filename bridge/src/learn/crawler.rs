@@ -199,6 +199,12 @@ impl Learner for CrawlerLearner {
         self.steps += 1;
         Ok(())
     }
+    /// An evaluation step: remembered as the previous action, so a later repeat is judged against it.
+    fn advance(&mut self, state: usize, action: usize) -> Result<(), LearnError> {
+        check_bounds(self.shape(), state, Some(action))?;
+        self.last_action = Some(action);
+        Ok(())
+    }
     fn save(&self) -> Result<serde_json::Value, LearnError> {
         let saved = Saved {
             learner: NAME.into(),
