@@ -159,7 +159,9 @@ fn crawler_q_learns_a_forward_cycle_on_linoleum_and_streams_its_table() {
     println!("crawler-q on linoleum: table {last:?}, policy {policy:?}");
     assert_eq!((policy[0], policy[2]), (2, 3), "the paper's paddle of the right arm: {policy:?}");
     for start in 0..4 {
-        assert!(policy_cycle(&policy, start).len() >= 2, "{policy:?} stops moving from {start}");
+        let mut cycle = policy_cycle(&policy, start);
+        cycle.sort_unstable();
+        assert_eq!(cycle, vec![0, 2], "{policy:?} from {start} settles in {cycle:?}, not the paper's cycle");
     }
     assert!(last[2] > 0 && last[2 * 4 + 3] > 0, "the cycle's values are positive: {last:?}");
     assert_eq!(dev.undecodable, 0);

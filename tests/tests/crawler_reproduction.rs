@@ -85,8 +85,9 @@ fn the_learned_policy_crawls_everywhere_with_lower_values_uphill_and_with_heavie
             // The paper's cycle: reach and stroke the right arm while the left one anchors.
             assert_eq!((o.policy[0], o.policy[2]), (2, 3), "{name}, seed {seed}: policy {:?}", o.policy);
             for start in 0..4 {
-                let cycle = policy_cycle(&o.policy, start);
-                assert!(cycle.len() >= 2, "{name}, seed {seed}: {:?} stops moving in {cycle:?}", o.policy);
+                let mut cycle = policy_cycle(&o.policy, start);
+                cycle.sort_unstable();
+                assert_eq!(cycle, vec![0, 2], "{name}, seed {seed}: {:?} from {start} settles in {cycle:?}", o.policy);
             }
             assert!(
                 o.speed > CRAWLS && o.speed > 2.0 * o.random,
