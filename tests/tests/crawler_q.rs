@@ -3,6 +3,7 @@
 //! streams its Q-table over the 9600-baud UART as QTableChunk frames, then turns green and crawls
 //! forward with the cycle it learned.
 
+use tether_bridge::learn::crawler::DeviceTableAssembler;
 use tether_emulator::avr::Atmega328p;
 use tether_emulator::board::Board;
 use tether_emulator::image::{Image, MemoryLimits};
@@ -15,8 +16,6 @@ use tether_tests::repo_root;
 const HZ: u64 = 16_000_000;
 /// Cycles run between two looks at the UART and the LEDs: 50 ms.
 const CHUNK: u64 = HZ / 20;
-/// Bytes of the table: 16 int32 cells.
-const TABLE_BYTES: usize = 64;
 /// The firmware's action period, ms.
 const PERIOD_MS: u64 = 723;
 
@@ -69,18 +68,15 @@ impl Dev {
         self.rig.push_uart_input(&wire[..n]);
     }
 
-    /// Every complete table streamed so far, in order (pairs of chunks at offsets 0 and 32).
+    /// Every complete table streamed so far, in order, put together as the bridge does.
     fn tables(&self) -> Vec<[i32; 16]> {
+        let mut asm = DeviceTableAssembler::default();
         let mut tables = Vec::new();
-        let mut bytes = [0u8; TABLE_BYTES];
         for (_, env) in &self.frames {
-            if let Body::QTableChunk { offset, total, values } = &env.body {
-                assert_eq!(usize::from(*total), TABLE_BYTES);
-                let at = usize::from(*offset);
-                bytes[at..at + values.len()].copy_from_slice(values);
-                if at + values.len() == TABLE_BYTES {
-                    tables.push(cells(&bytes));
-                }
+            if let Body::QTableChunk { offset, total, values } = &env.body
+                && let Some(t) = asm.push(*offset, *total, values).expect("crawler-q's chunks fit its table")
+            {
+                tables.push(std::array::from_fn(|i| t.values[i] as i32));
             }
         }
         tables
@@ -102,10 +98,6 @@ impl Dev {
 
 /// The last second learning may take: 400 actions, the tables on the wire, and some slack.
 const LEARNING_LIMIT_S: u64 = 320;
-
-fn cells(bytes: &[u8; TABLE_BYTES]) -> [i32; 16] {
-    std::array::from_fn(|i| i32::from_le_bytes([bytes[4 * i], bytes[4 * i + 1], bytes[4 * i + 2], bytes[4 * i + 3]]))
-}
 
 fn greedy(table: &[i32; 16]) -> [usize; 4] {
     std::array::from_fn(|s| {

@@ -249,6 +249,62 @@ impl Learner for CrawlerLearner {
     }
 }
 
+/// Bytes of crawler-q's table on the wire: 16 int32 cells.
+pub const DEVICE_TABLE_BYTES: usize = SHAPE.0 * SHAPE.1 * 4;
+
+/// crawler-q's table from its wire bytes (int32 little-endian cells, row-major by state), as a [`QTable`].
+pub fn device_table(bytes: &[u8]) -> Result<QTable, LearnError> {
+    if bytes.len() != DEVICE_TABLE_BYTES {
+        return Err(LearnError::BadSave {
+            learner: NAME,
+            reason: format!("crawler-q's table is {DEVICE_TABLE_BYTES} bytes, not {}", bytes.len()),
+        });
+    }
+    let values = bytes.chunks_exact(4).map(|c| f64::from(i32::from_le_bytes([c[0], c[1], c[2], c[3]]))).collect();
+    Ok(QTable { states: SHAPE.0, actions: SHAPE.1, values })
+}
+
+/// Puts crawler-q's table together from its `QTableChunk` reports (offsets and totals in bytes, see
+/// firmware/crawler-q/README.md): a table is complete once every byte has come since the last one.
+#[derive(Debug, Clone)]
+pub struct DeviceTableAssembler {
+    bytes: [u8; DEVICE_TABLE_BYTES],
+    /// Bit i: byte i arrived since the last complete table.
+    seen: u64,
+}
+
+impl Default for DeviceTableAssembler {
+    fn default() -> Self {
+        Self { bytes: [0; DEVICE_TABLE_BYTES], seen: 0 }
+    }
+}
+
+impl DeviceTableAssembler {
+    /// Takes one chunk's fields; the whole table when this chunk completed it. A chunk that does not fit
+    /// crawler-q's table (another total, past its end) is an error and changes nothing.
+    pub fn push(&mut self, offset: u16, total: u16, values: &[u8]) -> Result<Option<QTable>, LearnError> {
+        let (offset, total) = (usize::from(offset), usize::from(total));
+        if total != DEVICE_TABLE_BYTES || offset + values.len() > DEVICE_TABLE_BYTES {
+            return Err(LearnError::BadSave {
+                learner: NAME,
+                reason: format!(
+                    "a chunk of {} bytes at {offset} of {total} does not fit crawler-q's {DEVICE_TABLE_BYTES}-byte table",
+                    values.len()
+                ),
+            });
+        }
+        self.bytes[offset..offset + values.len()].copy_from_slice(values);
+        for i in offset..offset + values.len() {
+            self.seen |= 1 << i;
+        }
+        if self.seen != u64::MAX {
+            return Ok(None);
+        }
+        self.seen = 0;
+        device_table(&self.bytes).map(Some)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -303,6 +359,21 @@ mod tests {
         let moved = Transition { reward: 100.0, ..t };
         l.learn(&moved).unwrap();
         assert_eq!(l.penalties(), 1);
+    }
+
+    #[test]
+    fn the_device_table_is_put_together_from_its_chunks() {
+        let mut bytes = [0u8; DEVICE_TABLE_BYTES];
+        bytes[4..8].copy_from_slice(&(-1234i32).to_le_bytes());
+        bytes[60..64].copy_from_slice(&77i32.to_le_bytes());
+        let mut asm = DeviceTableAssembler::default();
+        assert_eq!(asm.push(32, 64, &bytes[32..]).unwrap(), None);
+        let table = asm.push(0, 64, &bytes[..32]).unwrap().unwrap();
+        assert_eq!((table.get(0, 1), table.get(3, 3), table.get(2, 2)), (-1234.0, 77.0, 0.0));
+        assert_eq!(asm.push(0, 64, &bytes[..32]).unwrap(), None, "a new table starts afresh");
+        assert!(asm.push(48, 64, &bytes[..32]).is_err());
+        assert!(asm.push(0, 16, &bytes[..16]).is_err());
+        assert!(device_table(&bytes[..63]).is_err());
     }
 
     #[test]
