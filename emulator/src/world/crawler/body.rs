@@ -101,8 +101,12 @@ impl Body {
         &self.conditions
     }
 
-    /// Command a servo angle (degrees, clamped to 0..180); a changed command starts a new sweep.
+    /// Command a servo angle (degrees, clamped to 0..180; a non-number is ignored); a changed command
+    /// starts a new sweep.
     pub fn command(&mut self, arm: Arm, servo_deg: f64) {
+        if !servo_deg.is_finite() {
+            return;
+        }
         let deg = servo_deg.clamp(0.0, 180.0);
         let i = arm as usize;
         if (deg - self.target[i]).abs() > f64::EPSILON {
