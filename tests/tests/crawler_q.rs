@@ -195,7 +195,7 @@ fn crawler_q_values_are_lower_uphill_and_with_a_heavy_sled() {
 }
 
 #[test]
-fn garbage_on_the_line_while_learning_is_answered_and_changes_nothing_else() {
+fn garbage_on_the_line_while_learning_is_answered_and_learning_goes_on() {
     // A different ADC0 voltage is a different seed: another run of random actions.
     let mut dev = Dev::new(Conditions::flat(Surface::Carpet), 3, 2.5);
     let mut dice = tether_emulator::rng::Rng::new(77);
