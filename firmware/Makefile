@@ -2,9 +2,9 @@
 #   make -C firmware          build every image into firmware/images/ (or the program's own folder)
 #   make -C firmware check    rebuild each from source and compare with the committed image, byte for byte
 #   make -C firmware size     flash / RAM use of each AVR image (avr-size)
-#   make -C firmware test     the C protocol library's host tests
+#   make -C firmware test     the C protocol library's and crawler-q's learner's host tests
 # AVR programs need avr-gcc; PIC C programs need the cached sdcc pic14 (tools/build-sdcc-pic14.sh).
-AVR_PROGRAMS := io-server io-server-firmata
+AVR_PROGRAMS := io-server io-server-firmata crawler-q
 PIC_PROGRAMS := pic14/hello pic14/table1
 PROGRAMS     := $(AVR_PROGRAMS) $(PIC_PROGRAMS)
 
@@ -21,3 +21,4 @@ size:
 
 test:
 	$(MAKE) -C lib test
+	$(MAKE) -C crawler-q test

@@ -14,6 +14,7 @@
 
 pub mod alice;
 pub mod copy_task;
+pub mod crawler;
 pub mod env;
 pub mod frozen_lake;
 pub mod holland_maze;

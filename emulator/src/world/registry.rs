@@ -2,14 +2,20 @@
 
 use super::WiredWorld;
 use super::alice::{AlicePins, AliceWired, Maze, MazeKind};
+use super::crawler::{Conditions, CrawlerWorld, Surface};
 use crate::board::McuKind;
 
 /// The names [`wired_world`] knows, for help texts and error messages.
-pub const WIRED_WORLDS: &[&str] = &["alice-x-maze", "alice-h-maze"];
+pub const WIRED_WORLDS: &[&str] = &["alice-x-maze", "alice-h-maze", "qbert-crawler"];
 
 /// The world called `name`, wired with its default pin map for `mcu`; `seed` drives its noise.
 /// `None` for a name it does not know (see [`WIRED_WORLDS`]).
 pub fn wired_world(name: &str, mcu: McuKind, seed: u64) -> Option<Box<dyn WiredWorld>> {
+    if name == "qbert-crawler" {
+        // The paper's best surface, flat; other conditions are built with `CrawlerWorld::new`.
+        let world = CrawlerWorld::new(Conditions::flat(Surface::Linoleum), seed).ok()?;
+        return Some(Box::new(world));
+    }
     let kind = name.strip_prefix("alice-").and_then(MazeKind::from_name)?;
     Some(Box::new(AliceWired::new(
         Maze::new(kind),
