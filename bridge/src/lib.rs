@@ -4,6 +4,7 @@
 //! reconnection), so everything above it is the same for real and emulated devices.
 #![deny(missing_docs)]
 
+pub mod experiment;
 pub mod learn;
 pub mod link;
 pub mod session;

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// How the learner explores.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "policy", rename_all = "kebab-case")]
+#[serde(tag = "policy", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Exploration {
     /// A random action with probability epsilon, else the greedy one.
     EpsilonGreedy {

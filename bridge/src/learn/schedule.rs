@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// A value as a function of the number of steps taken.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Schedule {
     /// Always `value`.
     Constant {

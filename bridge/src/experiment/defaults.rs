@@ -1,0 +1,13 @@
+//! The experiment `tether train` runs when given no file, embedded in the binary so a fresh clone runs it
+//! from anywhere. To change the default, point both constants at another file under `experiments/`.
+
+/// The default experiment's text.
+pub const DEFAULT_EXPERIMENT: &str = include_str!("../../../experiments/frozen-lake-q.toml");
+
+/// The name messages give it.
+pub const DEFAULT_ORIGIN: &str = "experiments/frozen-lake-q.toml (embedded default)";
+
+/// The default experiment, read and checked.
+pub fn default_experiment() -> Result<super::Experiment, super::ExperimentError> {
+    super::load::load_str(DEFAULT_EXPERIMENT, DEFAULT_ORIGIN)
+}
