@@ -4,10 +4,13 @@ use clap::{Parser, Subcommand};
 mod budget;
 mod device;
 mod emulate;
+mod eval;
 mod identify;
 mod monitor;
 mod ping;
 mod ports;
+mod progress;
+mod train;
 
 /// tether connects reinforcement learners on a PC to small robots' microcontrollers over serial links, and
 /// runs the same experiments against a cycle-exact emulator of the microcontroller with no hardware at all.
@@ -33,8 +36,8 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Train a learner on a robot (real or emulated). Not built yet: prints the plan.
-    Train,
+    Train(train::Cmd),
+    Eval(eval::Cmd),
     Emulate(emulate::Cmd),
     Budget(budget::Cmd),
     Ports(ports::Cmd),
@@ -47,11 +50,8 @@ impl Cli {
     /// Run the chosen subcommand.
     pub fn run(self) -> anyhow::Result<()> {
         match self.command {
-            Command::Train => {
-                println!("tether train: the training loop lands with the bridge and learners issues.");
-                println!("Today: `tether emulate --mcu atmega328p --image <prog.elf>` runs firmware in the emulator.");
-                Ok(())
-            }
+            Command::Train(cmd) => cmd.run(),
+            Command::Eval(cmd) => cmd.run(),
             Command::Emulate(cmd) => cmd.run(),
             Command::Budget(cmd) => cmd.run(),
             Command::Ports(cmd) => cmd.run(),

@@ -10,7 +10,7 @@ pub const DEFAULT_EVAL_EPISODES: u64 = 1000;
 /// Episodes in the moving averages of the learning curve and the train figures of the summary.
 pub const DEFAULT_WINDOW: usize = 100;
 /// Episodes between two checkpoints.
-pub const DEFAULT_CHECKPOINT_EVERY: u64 = 500;
+pub const DEFAULT_CHECKPOINT_EVERY: u64 = 1000;
 
 /// How an experiment runs: the extension point for new kinds of runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

@@ -45,7 +45,7 @@ fn defaults_are_filled_in() {
     assert_eq!(exp.body.eval.episodes, super::config::DEFAULT_EVAL_EPISODES);
     let resolved = exp.to_toml().unwrap();
     assert!(resolved.contains("slippery = true"), "{resolved}");
-    assert!(resolved.contains("checkpoint_every = 500"), "{resolved}");
+    assert!(resolved.contains("checkpoint_every = 1000"), "{resolved}");
 }
 
 #[test]
@@ -71,11 +71,11 @@ fn a_wrong_type_in_the_learner_is_named_at_its_line() {
 fn an_unknown_top_level_or_section_key_is_named() {
     let text = DEFAULT_EXPERIMENT.replace("seed = 1", "sead = 1");
     assert_eq!(error_of(&text).1.as_deref(), Some("sead"));
-    let text = DEFAULT_EXPERIMENT.replace("episodes = 5000", "episode = 5000");
+    let text = DEFAULT_EXPERIMENT.replace("episodes = 10000", "episode = 10000");
     let (line, key, _) = error_of(&text);
     assert_eq!(
         (line, key.as_deref()),
-        (line_of(&text, "episode = 5000"), Some("budget.episode"))
+        (line_of(&text, "episode = 10000"), Some("budget.episode"))
     );
     let text = DEFAULT_EXPERIMENT.replace("policy = \"boltzmann\"", "policy = \"boltzman\"");
     assert_eq!(
@@ -115,7 +115,7 @@ fn values_the_learner_refuses_are_named_at_their_line() {
         (line, key.as_deref()),
         (line_of(&text, "alpha = 2.0"), Some("learner.alpha"))
     );
-    let text = DEFAULT_EXPERIMENT.replace("episodes = 5000", "minutes = 3.0");
+    let text = DEFAULT_EXPERIMENT.replace("episodes = 10000", "minutes = 3.0");
     assert_eq!(error_of(&text).1.as_deref(), Some("budget.minutes"));
 }
 
@@ -139,7 +139,7 @@ fn show_messages() {
         ("gamma = 0.99\n", ""),
         ("rate = 0.9995", "rat = 0.9995"),
         ("temperature =", "temprature ="),
-        ("episodes = 5000", "episodes = -3"),
+        ("episodes = 10000", "episodes = -3"),
         ("alpha = 0.1", "alpha = 2.0"),
     ] {
         println!(

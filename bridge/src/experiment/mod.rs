@@ -24,12 +24,12 @@
 //! gamma = 0.99
 //! [learner.exploration]
 //! policy = "boltzmann"         # or "epsilon-greedy" with `epsilon = <schedule>`
-//! temperature = { kind = "exponential", start = 1.0, end = 0.01, rate = 0.9995 }
+//! temperature = { kind = "exponential", start = 1.0, end = 0.05, rate = 0.9999 }
 //!                              # schedules: constant {value}, linear {start, end, steps},
 //!                              # exponential {start, end, rate}
 //!
 //! [budget]                     # the first limit reached ends learning; at least one
-//! episodes = 5000
+//! episodes = 10000
 //! steps = 200000
 //! minutes = 20.0               # emulated minutes: on-device kinds only
 //!
@@ -47,7 +47,7 @@
 //! [log]
 //! steps = "all"                # steps.csv: "all" (a line per step) or "episode-ends" (long runs)
 //! window = 100                 # episodes in the moving averages
-//! checkpoint_every = 500       # episodes between checkpoints
+//! checkpoint_every = 1000      # episodes between checkpoints
 //! plots = true
 //!
 //! [device]                     # on-device kinds (and worlds behind an MCU)
@@ -70,13 +70,23 @@
 //! runs here ([`direct`]); `on-device` is parsed and checked (its `[device]`, budget and evaluation in
 //! emulated minutes) and its runner is wired where the supervising session lives.
 
+pub mod checkpoint;
 pub mod config;
+pub mod curve;
 pub mod defaults;
+pub mod direct;
 pub mod error;
+pub mod eval;
+pub mod fonts;
 pub mod learners;
 pub mod load;
+pub mod monitor;
+pub mod overrides;
+pub mod plot;
 pub mod registry;
+pub mod rundir;
 pub mod source;
+pub mod summary;
 pub mod worlds;
 
 pub use config::{Budget, Choice, Eval, Experiment, Kind, Log, Metric, StepLog, Target};

@@ -49,7 +49,8 @@ type Resolve = fn(ValueDeserializer<'_>) -> Result<toml::Table, toml::de::Error>
 /// Build a world from resolved parameters and a seed.
 type BuildWorld = fn(&toml::Table, u64) -> Result<Box<dyn Env>, ExperimentError>;
 /// Build a learner from resolved parameters, the world's shape and a seed.
-type BuildLearner = fn(&toml::Table, usize, usize, u64) -> Result<Box<dyn Learner>, ExperimentError>;
+type BuildLearner =
+    fn(&toml::Table, usize, usize, u64) -> Result<Box<dyn Learner>, ExperimentError>;
 
 /// A registered world.
 #[derive(Debug, Clone, Copy)]

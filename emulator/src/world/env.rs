@@ -45,6 +45,17 @@ pub trait Env: Send + std::fmt::Debug {
     fn reset(&mut self) -> Observation;
     /// Apply `action` (out-of-range actions are an error, never a panic) and advance one step.
     fn step(&mut self, action: usize) -> Result<Step, EnvError>;
+    /// What carries over from one episode to the next (the generator's state, counters), for a
+    /// checkpoint between episodes: a run resumed from it continues exactly as an unbroken one. `None`
+    /// for a world that cannot be saved; runs of it cannot be resumed.
+    fn save(&self) -> Option<serde_json::Value> {
+        None
+    }
+    /// Continue from what [`Env::save`] wrote (between episodes; the next call is a reset).
+    fn load(&mut self, saved: &serde_json::Value) -> Result<(), EnvError> {
+        let _ = saved;
+        Err(EnvError::BadConfig { env: self.name(), reason: "this world cannot be restored from a checkpoint".into() })
+    }
 }
 
 /// What a direct world refuses.

@@ -112,6 +112,20 @@ impl Env for FrozenLake {
         self.over = terminated || truncated;
         Ok(Step { observation: Observation::Discrete(next), reward, terminated, truncated })
     }
+    fn save(&self) -> Option<serde_json::Value> {
+        // Between episodes only the slips' generator carries over (reset puts the agent on S).
+        Some(serde_json::json!({ "world": self.name(), "rng": self.rng.state() }))
+    }
+    fn load(&mut self, saved: &serde_json::Value) -> Result<(), EnvError> {
+        let bad = |reason: &str| EnvError::BadConfig { env: self.name(), reason: reason.into() };
+        if saved.get("world").and_then(|w| w.as_str()) != Some(self.name()) {
+            return Err(bad("the checkpoint is of another world (or of the lake with other slipperiness)"));
+        }
+        let rng = saved.get("rng").and_then(|r| r.as_u64()).ok_or_else(|| bad("the checkpoint has no generator state"))?;
+        self.rng = Rng::from_state(rng);
+        self.reset();
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -141,6 +155,22 @@ mod tests {
         let mut lake = FrozenLake::new(true, 0);
         lake.reset();
         assert!(matches!(lake.step(4), Err(EnvError::BadAction { action: 4, .. })));
+    }
+
+    #[test]
+    fn a_saved_lake_continues_the_same_slips() {
+        let walk = |lake: &mut FrozenLake| -> Vec<Step> {
+            lake.reset();
+            (0..5).map(|_| lake.step(RIGHT).unwrap()).take_while(|s| !s.terminated).collect()
+        };
+        let mut a = FrozenLake::new(true, 9);
+        walk(&mut a);
+        let saved = a.save().unwrap();
+        let mut b = FrozenLake::new(true, 1);
+        b.load(&saved).unwrap();
+        assert_eq!(walk(&mut a), walk(&mut b));
+        assert!(FrozenLake::new(false, 1).load(&saved).is_err());
+        assert!(b.load(&serde_json::json!({"world": "frozen-lake-4x4"})).is_err());
     }
 
     #[test]

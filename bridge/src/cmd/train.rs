@@ -1,0 +1,162 @@
+//! `tether train`: run an experiment file into a run directory.
+use super::progress::Bar;
+use anyhow::{Context, Result, bail};
+use std::path::PathBuf;
+use tether_bridge::experiment::direct::DirectRun;
+use tether_bridge::experiment::overrides::{self, Assignment};
+use tether_bridge::experiment::{Experiment, Kind, defaults, learners, load_file, rundir, worlds};
+
+/// Train a learner on a world as an experiment file says, into a run directory.
+///
+/// FILE is an experiment (TOML; see experiments/ and `--plan`). With no FILE the embedded default runs
+/// (experiments/frozen-lake-q.toml: Q-learning on slippery FrozenLake, about a second).
+///
+/// The run directory (--out, default runs/<name>-seed<seed>-<UTC time>/) gets config.toml (the
+/// experiment with every default filled in), steps.csv (a line per step), curve.csv (a line per
+/// episode, with moving averages), checkpoint.json and table.json (every log.checkpoint_every episodes,
+/// written atomically), eval.csv (the greedy test phase), summary.json (the figures against the file's
+/// [target]) and curve.png / table.png. The summary is printed at the end. Runs are deterministic for a
+/// seed: the same seed gives the same files, byte for byte (the plots aside).
+///
+/// --resume DIR continues a run from its last checkpoint (after a crash, a kill, or --pause-after) and
+/// ends with the same table and CSVs as an unbroken run. --set KEY=VALUE changes a key (learner.alpha=0.5;
+/// bare names are looked up in [learner] then [world]; a number for a schedule makes it constant).
+#[derive(Debug, clap::Args)]
+pub struct Cmd {
+    /// The experiment file; the embedded default without one.
+    #[arg(value_name = "FILE")]
+    file: Option<PathBuf>,
+    /// The run directory (created; one holding a run is refused).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Continue the run in DIR from its last checkpoint.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["file", "out", "set", "seed", "plan"])]
+    resume: Option<PathBuf>,
+    /// Change a key of the experiment (repeatable): learner.alpha=0.5, world.slippery=false, budget.episodes=100.
+    #[arg(long, value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// The seed (same as --set seed=N).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Stop after this many more episodes, leaving a checkpoint to --resume from (batch jobs with a
+    /// wall-time limit).
+    #[arg(long, value_name = "EPISODES")]
+    pause_after: Option<u64>,
+    /// Print the resolved experiment (every key, every default) and the run it makes, and exit.
+    #[arg(long)]
+    plan: bool,
+    /// List the worlds and learners an experiment can name, and exit.
+    #[arg(long)]
+    list: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+impl Cmd {
+    /// Run it.
+    pub fn run(self) -> Result<()> {
+        if self.list {
+            list();
+            return Ok(());
+        }
+        let mut bar = Bar::new(self.quiet);
+        let mut run = match &self.resume {
+            Some(dir) => {
+                let run = DirectRun::resume(dir)?;
+                println!("resuming {} at its last checkpoint", dir.display());
+                run
+            }
+            None => {
+                let exp = self.experiment()?;
+                if self.plan {
+                    plan(&exp)?;
+                    return Ok(());
+                }
+                if exp.body.kind != Kind::Direct {
+                    bail!(tether_bridge::experiment::ExperimentError::Unsupported {
+                        kind: exp.body.kind.as_str(),
+                        reason: "this build runs `direct` experiments; the on-device runner is wired with the \
+                                 supervising session (see bridge/src/experiment/mod.rs, Kinds)"
+                            .into(),
+                    });
+                }
+                let dir = self
+                    .out
+                    .clone()
+                    .unwrap_or_else(|| rundir::default_dir(&exp.body.name, exp.body.seed));
+                let run = DirectRun::create(&exp, &dir)?;
+                println!("run directory {}", dir.display());
+                run
+            }
+        };
+        if !run.is_complete() && !run.learn(&mut bar, self.pause_after)? {
+            println!("{}", run.summary().report());
+            return Ok(());
+        }
+        let summary = run.finish(&mut bar)?;
+        print!("{}", summary.report());
+        Ok(())
+    }
+
+    fn experiment(&self) -> Result<Experiment> {
+        let (exp, origin) = match &self.file {
+            Some(path) => (load_file(path)?, path.display().to_string()),
+            None => (
+                defaults::default_experiment()?,
+                defaults::DEFAULT_ORIGIN.to_string(),
+            ),
+        };
+        let mut changes: Vec<Assignment> = self
+            .set
+            .iter()
+            .map(|s| overrides::parse_assignment(s))
+            .collect::<Result<_, _>>()?;
+        if let Some(seed) = self.seed {
+            let seed = i64::try_from(seed)
+                .context("--seed: at most 9223372036854775807 (TOML integers are 64-bit signed)")?;
+            changes.push(Assignment {
+                key: "seed".into(),
+                value: toml::Value::Integer(seed),
+            });
+        }
+        Ok(overrides::apply(&exp, &changes, &origin)?)
+    }
+}
+
+fn plan(exp: &Experiment) -> Result<()> {
+    println!(
+        "# The experiment as it would run, every default filled in (this is what config.toml holds)."
+    );
+    println!("{}", exp.to_toml()?);
+    let b = &exp.body;
+    let limits: Vec<String> = [
+        b.budget.episodes.map(|n| format!("{n} episodes")),
+        b.budget.steps.map(|n| format!("{n} steps")),
+        b.budget.minutes.map(|n| format!("{n} emulated minutes")),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    println!(
+        "# plan: {} ({}) learns on {} for {} (the first reached), then {} evaluation episodes ({}).",
+        exp.learner.name,
+        b.kind.as_str(),
+        exp.world.name,
+        limits.join(" or "),
+        b.eval.episodes,
+        if b.eval.greedy { "greedy" } else { "exploring" }
+    );
+    Ok(())
+}
+
+fn list() {
+    println!("worlds ([world] name = ...):");
+    for w in worlds::WORLDS {
+        println!("  {:<16} {}", w.name, w.about);
+    }
+    println!("learners ([learner] name = ...):");
+    for l in learners::LEARNERS {
+        println!("  {:<16} {}", l.name, l.about);
+    }
+}

@@ -1,0 +1,364 @@
+//! The runner of `direct` experiments: a host learner against an [`Env`], episode by episode, into a run
+//! directory (or into memory, for sweeps). Deterministic for a seed: the world, the learner and the
+//! evaluation each draw from their own stream of the experiment's seed.
+
+use super::checkpoint::Checkpoint;
+use super::config::{Experiment, StepLog};
+use super::curve::{self, EpisodeRecord};
+use super::error::ExperimentError;
+use super::eval::{EPISODE_STEP_CAP, discrete, evaluate};
+use super::monitor::{Monitor, Progress};
+use super::rundir::{self, CsvLog, write_atomic};
+use super::summary::{Summary, TrainFigures};
+use super::{load, plot, registry};
+use crate::learn::{Learner, Rng, Transition};
+use std::path::{Path, PathBuf};
+use tether_emulator::world::Env;
+
+/// Stream of the experiment's seed that drives the world during learning.
+pub const WORLD_STREAM: u64 = 1;
+/// Stream that drives the learner's exploration.
+pub const LEARNER_STREAM: u64 = 2;
+/// Stream that drives the world during evaluation.
+pub const EVAL_STREAM: u64 = 3;
+
+/// The seed of one consumer of an experiment's randomness.
+pub fn derived_seed(seed: u64, stream: u64) -> u64 {
+    Rng::new(seed).fork(stream).next_u64()
+}
+
+/// A world and the learner that lives in it.
+pub type Pair = (Box<dyn Env>, Box<dyn Learner>);
+
+/// The world and learner of an experiment, built for its seed.
+pub fn build(exp: &Experiment, world_stream: u64) -> Result<Pair, ExperimentError> {
+    let seed = exp.body.seed;
+    let world =
+        registry::world(&exp.world.name).ok_or_else(|| unknown("world", &exp.world.name))?;
+    let learner = registry::learner(&exp.learner.name)
+        .ok_or_else(|| unknown("learner", &exp.learner.name))?;
+    let env = world.build(&exp.world.params, derived_seed(seed, world_stream))?;
+    let states = env
+        .state_count()
+        .ok_or_else(|| ExperimentError::Unsupported {
+            kind: "direct",
+            reason: format!(
+                "world {} gives sensor readings; a tabular learner needs discrete states",
+                env.name()
+            ),
+        })?;
+    let learner = learner.build(
+        &exp.learner.params,
+        states,
+        env.action_count(),
+        derived_seed(seed, LEARNER_STREAM),
+    )?;
+    Ok((env, learner))
+}
+
+fn unknown(what: &'static str, name: &str) -> ExperimentError {
+    ExperimentError::BadParams {
+        what,
+        name: name.into(),
+        message: "no such entry in the registry".into(),
+    }
+}
+
+/// The files a run appends to.
+#[derive(Debug)]
+struct Files {
+    dir: PathBuf,
+    steps: CsvLog,
+    curve: CsvLog,
+}
+
+/// A direct run in progress.
+#[derive(Debug)]
+pub struct DirectRun {
+    exp: Experiment,
+    env: Box<dyn Env>,
+    learner: Box<dyn Learner>,
+    steps: u64,
+    episodes: u64,
+    complete: bool,
+    records: Vec<EpisodeRecord>,
+    files: Option<Files>,
+}
+
+impl DirectRun {
+    /// A run that keeps its records in memory only (a sweep's cell).
+    pub fn in_memory(exp: &Experiment) -> Result<Self, ExperimentError> {
+        let (env, learner) = build(exp, WORLD_STREAM)?;
+        Ok(Self {
+            exp: exp.clone(),
+            env,
+            learner,
+            steps: 0,
+            episodes: 0,
+            complete: false,
+            records: Vec::new(),
+            files: None,
+        })
+    }
+
+    /// A fresh run into `dir` (created; one holding a run is refused), its `config.toml` written first.
+    pub fn create(exp: &Experiment, dir: &Path) -> Result<Self, ExperimentError> {
+        let mut run = Self::in_memory(exp)?;
+        rundir::create(dir)?;
+        write_atomic(&dir.join(rundir::CONFIG), exp.to_toml()?.as_bytes())?;
+        run.files = Some(Files {
+            dir: dir.into(),
+            steps: CsvLog::create(&dir.join(rundir::STEPS), rundir::STEPS_HEADER)?,
+            curve: CsvLog::create(&dir.join(rundir::CURVE), rundir::CURVE_HEADER)?,
+        });
+        Ok(run)
+    }
+
+    /// The run in `dir`, at its last checkpoint; its CSVs are cut back to it.
+    pub fn resume(dir: &Path) -> Result<Self, ExperimentError> {
+        let exp = load::load_file(&dir.join(rundir::CONFIG))?;
+        let ck = Checkpoint::read(dir)?;
+        let mut run = Self::in_memory(&exp)?;
+        run.learner.load(&ck.learner)?;
+        match &ck.world {
+            Some(saved) => run.env.load(saved)?,
+            None if ck.episodes > 0 => {
+                return Err(ExperimentError::run_dir(
+                    dir,
+                    format!(
+                        "world {} cannot be saved, so its run cannot be resumed exactly: start it again",
+                        exp.world.name
+                    ),
+                ));
+            }
+            None => {}
+        }
+        run.records = curve::read_csv(&dir.join(rundir::CURVE), ck.curve_csv)?;
+        if run.records.len() as u64 != ck.episodes {
+            return Err(ExperimentError::run_dir(
+                dir,
+                "curve.csv and checkpoint.json disagree on the episodes: start the run again",
+            ));
+        }
+        (run.steps, run.episodes, run.complete) = (ck.steps, ck.episodes, ck.complete);
+        run.files = Some(Files {
+            dir: dir.into(),
+            steps: CsvLog::resume(&dir.join(rundir::STEPS), ck.steps_csv)?,
+            curve: CsvLog::resume(&dir.join(rundir::CURVE), ck.curve_csv)?,
+        });
+        Ok(run)
+    }
+
+    /// The experiment.
+    pub fn experiment(&self) -> &Experiment {
+        &self.exp
+    }
+
+    /// Learning has reached its budget.
+    pub fn is_complete(&self) -> bool {
+        self.complete
+    }
+
+    /// The learner.
+    pub fn learner(&self) -> &dyn Learner {
+        self.learner.as_ref()
+    }
+
+    fn budget_reached(&self) -> bool {
+        let b = self.exp.body.budget;
+        b.steps.is_some_and(|n| self.steps >= n) || b.episodes.is_some_and(|n| self.episodes >= n)
+    }
+
+    /// Learn until the budget is reached, or for `pause_after` more episodes at most (then checkpoint
+    /// and return, to be continued by [`DirectRun::resume`]). Returns whether learning is complete.
+    pub fn learn(
+        &mut self,
+        monitor: &mut dyn Monitor,
+        pause_after: Option<u64>,
+    ) -> Result<bool, ExperimentError> {
+        let started_at = self.episodes;
+        monitor.start(&self.progress());
+        while !self.complete {
+            if self.budget_reached() {
+                self.complete = true;
+                break;
+            }
+            if pause_after.is_some_and(|n| self.episodes - started_at >= n) {
+                break;
+            }
+            if !self.episode()? {
+                self.complete = true;
+                break;
+            }
+            monitor.episode(&self.progress());
+            if self.episodes % self.exp.body.log.checkpoint_every == 0 {
+                self.checkpoint()?;
+            }
+        }
+        self.checkpoint()?;
+        monitor.finish(&self.progress());
+        Ok(self.complete)
+    }
+
+    /// One episode; false when the step budget cut it short (it is not recorded).
+    fn episode(&mut self) -> Result<bool, ExperimentError> {
+        let step_budget = self.exp.body.budget.steps;
+        let log_all = self.exp.body.log.steps == StepLog::All;
+        let episode = self.episodes + 1;
+        let first = self.env.reset();
+        let mut state = discrete(self.env.as_ref(), &first)?;
+        let (mut length, mut ret) = (0u64, 0.0);
+        loop {
+            if step_budget.is_some_and(|n| self.steps >= n) {
+                return Ok(false);
+            }
+            let action = self.learner.select(state)?;
+            let step = self.env.step(action)?;
+            let next = discrete(self.env.as_ref(), &step.observation)?;
+            let t = Transition {
+                state,
+                action,
+                reward: step.reward,
+                next_state: next,
+                terminal: step.terminated,
+            };
+            self.learner.learn(&t)?;
+            self.steps += 1;
+            length += 1;
+            ret += step.reward;
+            let cut = length >= EPISODE_STEP_CAP;
+            let done = step.terminated || step.truncated || cut;
+            if let Some(f) = self.files.as_mut().filter(|_| log_all || done) {
+                f.steps.line(format_args!(
+                    "{},{episode},{length},{state},{action},{},{next},{},{}",
+                    self.steps,
+                    step.reward,
+                    u8::from(step.terminated),
+                    u8::from(step.truncated || cut)
+                ))?;
+            }
+            state = next;
+            if done {
+                self.learner.end_episode()?;
+                self.episodes = episode;
+                let success = step.terminated && step.reward > 0.0;
+                self.records.push(EpisodeRecord {
+                    episode,
+                    end_step: self.steps,
+                    length,
+                    ret,
+                    success,
+                });
+                if let Some(f) = self.files.as_mut() {
+                    if let Some(line) = curve::csv_line(&self.records, self.exp.body.log.window) {
+                        f.curve.line(format_args!("{line}"))?;
+                    }
+                }
+                return Ok(true);
+            }
+        }
+    }
+
+    fn progress(&self) -> Progress {
+        let (mean_return, success_rate) =
+            curve::window_figures(&self.records, self.exp.body.log.window);
+        Progress {
+            steps: self.steps,
+            episodes: self.episodes,
+            budget: self.exp.body.budget,
+            last_return: self.records.last().map(|r| r.ret),
+            mean_return,
+            success_rate,
+        }
+    }
+
+    /// Write `checkpoint.json` and `table.json` (no files for in-memory runs).
+    fn checkpoint(&mut self) -> Result<(), ExperimentError> {
+        let Some(f) = self.files.as_mut() else {
+            return Ok(());
+        };
+        let ck = Checkpoint {
+            format: super::checkpoint::FORMAT,
+            episodes: self.episodes,
+            steps: self.steps,
+            complete: self.complete,
+            learner: self.learner.save()?,
+            world: self.env.save(),
+            steps_csv: f.steps.flush()?,
+            curve_csv: f.curve.flush()?,
+        };
+        ck.write(&f.dir)?;
+        if let Some(table) = self.learner.table() {
+            let text = serde_json::to_vec(&table)
+                .map_err(|e| ExperimentError::run_dir(&f.dir, e.to_string()))?;
+            write_atomic(&f.dir.join(rundir::TABLE), &text)?;
+        }
+        Ok(())
+    }
+
+    /// The summary so far (no evaluation).
+    pub fn summary(&self) -> Summary {
+        let (mean_return, success_rate) =
+            curve::window_figures(&self.records, self.exp.body.log.window);
+        let b = &self.exp.body;
+        Summary {
+            name: b.name.clone(),
+            kind: b.kind,
+            seed: b.seed,
+            world: self.exp.world.name.clone(),
+            learner: self.exp.learner.name.clone(),
+            complete: self.complete,
+            steps: self.steps,
+            episodes: self.episodes,
+            train: TrainFigures {
+                window: self.records.len().min(b.log.window),
+                mean_return,
+                success_rate,
+            },
+            eval: None,
+            target: None,
+        }
+    }
+
+    /// After learning: the evaluation phase, `summary.json`, the plots. Returns the summary.
+    pub fn finish(&mut self, monitor: &mut dyn Monitor) -> Result<Summary, ExperimentError> {
+        let mut summary = self.summary();
+        let eval = self.exp.body.eval;
+        if eval.episodes > 0 {
+            monitor.phase("evaluation");
+            let (mut env, _) = build(&self.exp, EVAL_STREAM)?;
+            let mut log = match &self.files {
+                Some(f) => Some(CsvLog::create(
+                    &f.dir.join(rundir::EVAL),
+                    rundir::EVAL_HEADER,
+                )?),
+                None => None,
+            };
+            let figures = evaluate(
+                env.as_mut(),
+                self.learner.as_mut(),
+                eval.episodes,
+                eval.greedy,
+                log.as_mut(),
+            )?;
+            if let Some(log) = log.as_mut() {
+                log.flush()?;
+            }
+            summary.eval = Some(figures);
+        }
+        summary.judge(&self.exp);
+        if let Some(f) = &self.files {
+            let text = serde_json::to_vec_pretty(&summary)
+                .map_err(|e| ExperimentError::run_dir(&f.dir, e.to_string()))?;
+            write_atomic(&f.dir.join(rundir::SUMMARY), &text)?;
+            if self.exp.body.log.plots {
+                monitor.phase("plots");
+                plot::learning_curve(&f.dir.join(rundir::CURVE_PNG), &self.records, &self.exp)?;
+                if let Some(table) = self.learner.table() {
+                    plot::table_heatmap(&f.dir.join(rundir::TABLE_PNG), &table, &self.exp)?;
+                }
+            }
+        }
+        Ok(summary)
+    }
+}
