@@ -10,6 +10,7 @@ mod monitor;
 mod ping;
 mod ports;
 mod progress;
+mod sweep;
 mod train;
 
 /// tether connects reinforcement learners on a PC to small robots' microcontrollers over serial links, and
@@ -26,7 +27,9 @@ mod train;
     tether emulate --image emulator/tests/corpus/elf/crc-Os.elf     run firmware, UART on stdout\n  \
     tether identify --device emulated:atmega328p:firmware/images/atmega328p/io-server-alice.elf\n  \
     tether ping --port /dev/ttyACM0                                 round trips next to the wire limit\n  \
-    tether budget firmware/images/atmega328p/io-server-alice.elf     flash / RAM like the Arduino IDE\n\n\
+    tether budget firmware/images/atmega328p/io-server-alice.elf     flash / RAM like the Arduino IDE\n  \
+    tether train                                                    the default experiment into runs/\n  \
+    tether sweep experiments/frozen-lake-q.toml --seeds 3           its [sweep] grid, on every core\n\n\
     Each command's --help is its manual."
 )]
 pub struct Cli {
@@ -38,6 +41,7 @@ pub struct Cli {
 enum Command {
     Train(train::Cmd),
     Eval(eval::Cmd),
+    Sweep(sweep::Cmd),
     Emulate(emulate::Cmd),
     Budget(budget::Cmd),
     Ports(ports::Cmd),
@@ -52,6 +56,7 @@ impl Cli {
         match self.command {
             Command::Train(cmd) => cmd.run(),
             Command::Eval(cmd) => cmd.run(),
+            Command::Sweep(cmd) => cmd.run(),
             Command::Emulate(cmd) => cmd.run(),
             Command::Budget(cmd) => cmd.run(),
             Command::Ports(cmd) => cmd.run(),

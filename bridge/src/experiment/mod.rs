@@ -87,6 +87,7 @@ pub mod registry;
 pub mod rundir;
 pub mod source;
 pub mod summary;
+pub mod sweep;
 pub mod worlds;
 
 pub use config::{Budget, Choice, Eval, Experiment, Kind, Log, Metric, StepLog, Target};
