@@ -1,0 +1,333 @@
+//! `tether train` and `tether eval` as a user runs them: the run directory's files, byte-identical
+//! reruns for a seed, a resumed run equal to an unbroken one (paused, and killed), errors that name the
+//! key, and the default experiment learning the slippery lake.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+/// Files every finished run directory holds.
+const RUN_FILES: [&str; 9] = [
+    "config.toml",
+    "steps.csv",
+    "curve.csv",
+    "checkpoint.json",
+    "table.json",
+    "eval.csv",
+    "summary.json",
+    "curve.png",
+    "table.png",
+];
+/// Files that must be the same, byte for byte, for the same seed (the plots aside: the font may differ).
+const DETERMINISTIC: [&str; 7] = [
+    "config.toml",
+    "steps.csv",
+    "curve.csv",
+    "eval.csv",
+    "table.json",
+    "summary.json",
+    "checkpoint.json",
+];
+/// A short run of the default experiment.
+const SHORT: [&str; 6] = [
+    "--set",
+    "budget.episodes=600",
+    "--set",
+    "eval.episodes=200",
+    "--set",
+    "log.checkpoint_every=100",
+];
+
+fn tether(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tether"))
+        .args(args)
+        .env("RUST_BACKTRACE", "0")
+        .output()
+        .expect("running tether")
+}
+
+fn ok(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "status {:?}, stderr {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tether-train-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn train(out: &Path, extra: &[&str]) -> String {
+    let mut args = vec!["train", "-q", "--out", out.to_str().unwrap()];
+    args.extend(SHORT);
+    args.extend(extra);
+    ok(&tether(&args))
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+fn same_files(a: &Path, b: &Path) {
+    for f in DETERMINISTIC {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(
+            x == y,
+            "{f} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+#[test]
+fn a_run_writes_every_file_of_its_directory() {
+    let dir = scratch("files").join("run");
+    let text = train(&dir, &[]);
+    for f in RUN_FILES {
+        let len = std::fs::metadata(dir.join(f)).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 0, "{f} missing or empty");
+    }
+    for png in ["curve.png", "table.png"] {
+        assert_eq!(
+            &std::fs::read(dir.join(png)).unwrap()[..8],
+            b"\x89PNG\r\n\x1a\n",
+            "{png}"
+        );
+    }
+    let s = summary(&dir);
+    assert_eq!(
+        (s["episodes"].as_u64(), s["complete"].as_bool()),
+        (Some(600), Some(true))
+    );
+    let curve = std::fs::read_to_string(dir.join("curve.csv")).unwrap();
+    assert_eq!(curve.lines().count(), 601);
+    assert!(curve.starts_with("episode,end_step,length,return,success,mean_return,success_rate\n"));
+    let steps = std::fs::read_to_string(dir.join("steps.csv")).unwrap();
+    assert_eq!(
+        steps.lines().count() as u64 - 1,
+        s["steps"].as_u64().unwrap()
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("eval.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        201
+    );
+    // The resolved config runs again as a file, and says everything.
+    let config = std::fs::read_to_string(dir.join("config.toml")).unwrap();
+    for key in [
+        "slippery = true",
+        "episodes = 600",
+        "checkpoint_every = 100",
+        "greedy = true",
+        "window = 100",
+    ] {
+        assert!(config.contains(key), "config.toml lacks {key}:\n{config}");
+    }
+    assert!(text.contains("evaluation, 200 greedy episodes"), "{text}");
+    assert!(text.contains("target eval.success_rate 0.740"), "{text}");
+    // A directory that holds a run is not overwritten.
+    let again = tether(&["train", "-q", "--out", dir.to_str().unwrap()]);
+    assert!(!again.status.success());
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--resume"));
+}
+
+#[test]
+fn the_same_seed_gives_byte_identical_files_and_another_seed_does_not() {
+    let root = scratch("seed");
+    let (a, b, c) = (root.join("a"), root.join("b"), root.join("c"));
+    train(&a, &["--seed", "5"]);
+    train(&b, &["--seed", "5"]);
+    train(&c, &["--seed", "6"]);
+    same_files(&a, &b);
+    assert_ne!(
+        std::fs::read(a.join("steps.csv")).unwrap(),
+        std::fs::read(c.join("steps.csv")).unwrap()
+    );
+}
+
+#[test]
+fn a_paused_run_resumed_ends_as_an_unbroken_one() {
+    let root = scratch("pause");
+    let (whole, parts) = (root.join("whole"), root.join("parts"));
+    train(&whole, &[]);
+    let first = train(&parts, &["--pause-after", "250"]);
+    assert!(first.contains("paused"), "{first}");
+    let ck: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(parts.join("checkpoint.json")).unwrap()).unwrap();
+    assert_eq!(
+        (ck["episodes"].as_u64(), ck["complete"].as_bool()),
+        (Some(250), Some(false))
+    );
+    // A second pause that is not on a checkpoint boundary, then the rest.
+    ok(&tether(&[
+        "train",
+        "-q",
+        "--resume",
+        parts.to_str().unwrap(),
+        "--pause-after",
+        "33",
+    ]));
+    ok(&tether(&[
+        "train",
+        "-q",
+        "--resume",
+        parts.to_str().unwrap(),
+    ]));
+    same_files(&whole, &parts);
+    // Resuming a finished run redoes only its reports.
+    let again = ok(&tether(&[
+        "train",
+        "-q",
+        "--resume",
+        parts.to_str().unwrap(),
+    ]));
+    assert!(again.contains("evaluation"), "{again}");
+    same_files(&whole, &parts);
+}
+
+#[test]
+fn a_killed_run_resumed_ends_as_an_unbroken_one() {
+    let root = scratch("kill");
+    let (whole, killed) = (root.join("whole"), root.join("killed"));
+    let long = [
+        "--set",
+        "budget.episodes=6000",
+        "--set",
+        "eval.episodes=50",
+        "--set",
+        "log.checkpoint_every=50",
+    ];
+    let mut args = vec!["train", "-q", "--out", whole.to_str().unwrap()];
+    args.extend(long);
+    ok(&tether(&args));
+    let mut args = vec!["train", "-q", "--out", killed.to_str().unwrap()];
+    args.extend(long);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tether"))
+        .args(&args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Kill it once it has checkpointed (or let it finish if it is quicker than the poll).
+    while !killed.join("checkpoint.json").exists() && child.try_wait().unwrap().is_none() {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let _ = child.kill();
+    child.wait().unwrap();
+    ok(&tether(&[
+        "train",
+        "-q",
+        "--resume",
+        killed.to_str().unwrap(),
+    ]));
+    same_files(&whole, &killed);
+}
+
+#[test]
+fn eval_runs_the_saved_policy_and_prints_the_runs_figures() {
+    let dir = scratch("eval").join("run");
+    train(&dir, &[]);
+    let s = summary(&dir);
+    let out = ok(&tether(&["eval", dir.to_str().unwrap(), "--json"]));
+    let figures: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(
+        figures, s["eval"],
+        "tether eval with the run's seed repeats its evaluation"
+    );
+    let text = ok(&tether(&[
+        "eval",
+        dir.to_str().unwrap(),
+        "--episodes",
+        "50",
+        "--seed",
+        "3",
+    ]));
+    assert!(text.contains("50 greedy episodes: success rate"), "{text}");
+    let missing = tether(&["eval", dir.parent().unwrap().to_str().unwrap()]);
+    assert!(!missing.status.success());
+}
+
+#[test]
+fn a_malformed_experiment_is_an_error_that_names_the_file_line_and_key() {
+    let root = scratch("bad");
+    let text = include_str!("../../experiments/frozen-lake-q.toml");
+    let cases = [
+        ("alpha = 0.1", "alpha = \"fast\"", "key `learner.alpha`"),
+        ("slippery = true", "slipery = true", "key `world.slipery`"),
+        ("episodes = 10000", "episodes = -1", "key `budget.episodes`"),
+        ("gamma = 0.99", "gamma = ", "key `learner.gamma`"),
+        ("alpha = 0.1", "alpha = 3.0", "key `learner.alpha`"),
+    ];
+    for (from, to, key) in cases {
+        let file = root.join("x.toml");
+        let bad = text.replacen(from, to, 1);
+        std::fs::write(&file, &bad).unwrap();
+        let out = tether(&[
+            "train",
+            "-q",
+            file.to_str().unwrap(),
+            "--out",
+            root.join("never").to_str().unwrap(),
+        ]);
+        assert!(!out.status.success(), "{to}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        let line = bad.lines().position(|l| l.contains(to.trim())).unwrap() + 1;
+        assert!(
+            err.contains(&format!("{}:{line}:", file.display())),
+            "{to}: {err}"
+        );
+        assert!(err.contains(key), "{to}: {err}");
+        assert!(
+            !root.join("never").exists(),
+            "no run directory for a bad file"
+        );
+    }
+    let out = tether(&["train", "-q", "--set", "alpah=0.2"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("alpah"));
+}
+
+#[test]
+fn plan_prints_the_resolved_default_and_list_the_registry() {
+    let plan = ok(&tether(&["train", "--plan"]));
+    assert!(plan.contains("name = \"frozen-lake-q\""), "{plan}");
+    assert!(
+        plan.contains("# plan: q-learning (direct) learns on frozen-lake for 10000 episodes"),
+        "{plan}"
+    );
+    let list = ok(&tether(&["train", "--list"]));
+    assert!(
+        list.contains("frozen-lake") && list.contains("q-learning"),
+        "{list}"
+    );
+}
+
+/// The default experiment, as `tether train` runs it: Q-learning reaches the goal of the slippery lake
+/// about as often as the best stationary policy (0.740); a random policy does 1.5 % of the time. Seed 1
+/// gives 0.760 over the 1000 greedy evaluation episodes.
+#[test]
+fn the_default_experiment_learns_the_slippery_lake_near_the_optimum() {
+    let dir = scratch("default").join("run");
+    let text = ok(&tether(&[
+        "train",
+        "-q",
+        "--out",
+        dir.to_str().unwrap(),
+        "--set",
+        "log.plots=false",
+    ]));
+    let s = summary(&dir);
+    let rate = s["eval"]["success_rate"].as_f64().unwrap();
+    assert!(rate > 0.68, "eval success rate {rate}\n{text}");
+    assert_eq!(s["target"]["reached"].as_bool(), Some(true), "{text}");
+}
