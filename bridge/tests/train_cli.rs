@@ -302,7 +302,7 @@ fn plan_prints_the_resolved_default_and_list_the_registry() {
     let plan = ok(&tether(&["train", "--plan"]));
     assert!(plan.contains("name = \"frozen-lake-q\""), "{plan}");
     assert!(
-        plan.contains("# plan: q-learning (direct) learns on frozen-lake for 10000 episodes"),
+        plan.contains("# plan: q-learning (direct) learns on frozen-lake for 10000 episodes (the first reached), then 1000 episodes"),
         "{plan}"
     );
     let list = ok(&tether(&["train", "--list"]));
@@ -330,4 +330,24 @@ fn the_default_experiment_learns_the_slippery_lake_near_the_optimum() {
     let rate = s["eval"]["success_rate"].as_f64().unwrap();
     assert!(rate > 0.68, "eval success rate {rate}\n{text}");
     assert_eq!(s["target"]["reached"].as_bool(), Some(true), "{text}");
+}
+
+#[test]
+fn plots_are_drawn_without_a_font_too() {
+    let dir = scratch("nofont").join("run");
+    let mut args = vec!["train", "-q", "--out", dir.to_str().unwrap()];
+    args.extend(SHORT);
+    let out = Command::new(env!("CARGO_BIN_EXE_tether"))
+        .args(&args)
+        .env("TETHER_FONT", "none")
+        .output()
+        .unwrap();
+    ok(&out);
+    for png in ["curve.png", "table.png"] {
+        assert_eq!(
+            &std::fs::read(dir.join(png)).unwrap()[..8],
+            b"\x89PNG\r\n\x1a\n",
+            "{png}"
+        );
+    }
 }

@@ -1,10 +1,9 @@
 //! `tether train`: run an experiment file into a run directory.
 use super::progress::Bar;
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use std::path::PathBuf;
-use tether_bridge::experiment::direct::DirectRun;
 use tether_bridge::experiment::overrides::{self, Assignment};
-use tether_bridge::experiment::{Experiment, Kind, defaults, learners, load_file, rundir, worlds};
+use tether_bridge::experiment::{Experiment, defaults, kinds, learners, load_file, rundir, worlds};
 
 /// Train a learner on a world as an experiment file says, into a run directory.
 ///
@@ -63,7 +62,7 @@ impl Cmd {
         let mut bar = Bar::new(self.quiet);
         let mut run = match &self.resume {
             Some(dir) => {
-                let run = DirectRun::resume(dir)?;
+                let run = kinds::resume(dir)?;
                 println!("resuming {} at its last checkpoint", dir.display());
                 run
             }
@@ -73,19 +72,11 @@ impl Cmd {
                     plan(&exp)?;
                     return Ok(());
                 }
-                if exp.body.kind != Kind::Direct {
-                    bail!(tether_bridge::experiment::ExperimentError::Unsupported {
-                        kind: exp.body.kind.as_str(),
-                        reason: "this build runs `direct` experiments; the on-device runner is wired with the \
-                                 supervising session (see bridge/src/experiment/mod.rs, Kinds)"
-                            .into(),
-                    });
-                }
                 let dir = self
                     .out
                     .clone()
                     .unwrap_or_else(|| rundir::default_dir(&exp.body.name, exp.body.seed));
-                let run = DirectRun::create(&exp, &dir)?;
+                let run = kinds::create(&exp, &dir)?;
                 println!("run directory {}", dir.display());
                 run
             }
@@ -138,13 +129,16 @@ fn plan(exp: &Experiment) -> Result<()> {
     .into_iter()
     .flatten()
     .collect();
+    let test = match b.eval.minutes {
+        Some(m) => format!("{m} emulated minutes"),
+        None => format!("{} episodes", b.eval.episodes),
+    };
     println!(
-        "# plan: {} ({}) learns on {} for {} (the first reached), then {} evaluation episodes ({}).",
+        "# plan: {} ({}) learns on {} for {} (the first reached), then {test} of evaluation ({}).",
         exp.learner.name,
         b.kind.as_str(),
         exp.world.name,
         limits.join(" or "),
-        b.eval.episodes,
         if b.eval.greedy { "greedy" } else { "exploring" }
     );
     Ok(())

@@ -66,9 +66,10 @@
 //!
 //! # Kinds
 //!
-//! [`Kind`] is the extension point for new ways of running: [`run::train`] dispatches on it. `direct`
-//! runs here ([`direct`]); `on-device` is parsed and checked (its `[device]`, budget and evaluation in
-//! emulated minutes) and its runner is wired where the supervising session lives.
+//! [`Kind`] is the extension point for new ways of running: [`kinds::create`] and [`kinds::resume`]
+//! pick the runner (a [`kinds::Run`]) from it. `direct` runs here ([`direct`]); `on-device` is parsed
+//! and checked (its `[device]`, budget and evaluation in emulated minutes), and its runner joins in
+//! [`kinds`] with the supervising session.
 
 pub mod checkpoint;
 pub mod config;
@@ -78,6 +79,7 @@ pub mod direct;
 pub mod error;
 pub mod eval;
 pub mod fonts;
+pub mod kinds;
 pub mod learners;
 pub mod load;
 pub mod monitor;

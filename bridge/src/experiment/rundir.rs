@@ -134,12 +134,24 @@ impl CsvLog {
     }
 }
 
-/// The default run directory of an experiment: `runs/<name>-seed<seed>-<UTC time>`.
+/// The default run directory of an experiment: `runs/<name>-seed<seed>-<UTC time>`, with `-2`, `-3`
+/// ... after it when runs started within the same second.
 pub fn default_dir(name: &str, seed: u64) -> PathBuf {
-    PathBuf::from("runs").join(format!(
+    let base = format!(
         "{name}-seed{seed}-{}",
         utc_stamp(std::time::SystemTime::now())
-    ))
+    );
+    let runs = PathBuf::from("runs");
+    (1..)
+        .map(|n| {
+            runs.join(if n == 1 {
+                base.clone()
+            } else {
+                format!("{base}-{n}")
+            })
+        })
+        .find(|dir| !dir.exists())
+        .unwrap_or_else(|| runs.join(base))
 }
 
 /// `YYYYMMDDTHHMMSSZ` for a time (civil date from days since 1970, Howard Hinnant's algorithm).
