@@ -83,12 +83,12 @@ fn an_unknown_top_level_or_section_key_is_named() {
         Some("learner.exploration.policy")
     );
     // Inside an inline table of a tagged enum: the line of the typo and the full path.
-    let text = DEFAULT_EXPERIMENT.replace("rate = 0.9995", "rat = 0.9995");
+    let text = DEFAULT_EXPERIMENT.replace("rate = 0.9999", "rat = 0.9999");
     let (line, key, _) = error_of(&text);
     assert_eq!(
         (line, key.as_deref()),
         (
-            line_of(&text, "rat = 0.9995"),
+            line_of(&text, "rat = 0.9999"),
             Some("learner.exploration.temperature.rat")
         )
     );
@@ -137,7 +137,7 @@ fn show_messages() {
         ("slippery = true", "slipery = true"),
         ("alpha = 0.1", "alpha = \"fast\""),
         ("gamma = 0.99\n", ""),
-        ("rate = 0.9995", "rat = 0.9995"),
+        ("rate = 0.9999", "rat = 0.9999"),
         ("temperature =", "temprature ="),
         ("episodes = 10000", "episodes = -3"),
         ("alpha = 0.1", "alpha = 2.0"),
