@@ -4,7 +4,7 @@
 
 use super::checkpoint::Checkpoint;
 use super::config::{Experiment, StepLog};
-use super::curve::{self, EpisodeRecord};
+use super::curve::{Curve, EpisodeRecord};
 use super::error::ExperimentError;
 use super::eval::{EPISODE_STEP_CAP, discrete, evaluate};
 use super::monitor::{Monitor, Progress};
@@ -81,7 +81,7 @@ pub struct DirectRun {
     steps: u64,
     episodes: u64,
     complete: bool,
-    records: Vec<EpisodeRecord>,
+    curve: Curve,
     files: Option<Files>,
 }
 
@@ -96,7 +96,7 @@ impl DirectRun {
             steps: 0,
             episodes: 0,
             complete: false,
-            records: Vec::new(),
+            curve: Curve::new(exp.body.log.window),
             files: None,
         })
     }
@@ -133,8 +133,8 @@ impl DirectRun {
             }
             None => {}
         }
-        run.records = curve::read_csv(&dir.join(rundir::CURVE), ck.curve_csv)?;
-        if run.records.len() as u64 != ck.episodes {
+        run.curve = Curve::read_csv(&dir.join(rundir::CURVE), ck.curve_csv, exp.body.log.window)?;
+        if run.curve.episodes() != ck.episodes {
             return Err(ExperimentError::run_dir(
                 dir,
                 "curve.csv and checkpoint.json disagree on the episodes: start the run again",
@@ -242,17 +242,17 @@ impl DirectRun {
                 self.learner.end_episode()?;
                 self.episodes = episode;
                 let success = step.terminated && step.reward > 0.0;
-                self.records.push(EpisodeRecord {
+                let record = EpisodeRecord {
                     episode,
                     end_step: self.steps,
                     length,
                     ret,
                     success,
-                });
+                };
+                let point = self.curve.push(record);
                 if let Some(f) = self.files.as_mut() {
-                    if let Some(line) = curve::csv_line(&self.records, self.exp.body.log.window) {
-                        f.curve.line(format_args!("{line}"))?;
-                    }
+                    f.curve
+                        .line(format_args!("{}", Curve::csv_line(&record, &point)))?;
                 }
                 return Ok(true);
             }
@@ -260,13 +260,12 @@ impl DirectRun {
     }
 
     fn progress(&self) -> Progress {
-        let (mean_return, success_rate) =
-            curve::window_figures(&self.records, self.exp.body.log.window);
+        let (mean_return, success_rate) = self.curve.figures();
         Progress {
             steps: self.steps,
             episodes: self.episodes,
             budget: self.exp.body.budget,
-            last_return: self.records.last().map(|r| r.ret),
+            last_return: self.curve.last().map(|p| p.ret),
             mean_return,
             success_rate,
         }
@@ -298,8 +297,7 @@ impl DirectRun {
 
     /// The summary so far (no evaluation).
     pub fn summary(&self) -> Summary {
-        let (mean_return, success_rate) =
-            curve::window_figures(&self.records, self.exp.body.log.window);
+        let (mean_return, success_rate) = self.curve.figures();
         let b = &self.exp.body;
         Summary {
             name: b.name.clone(),
@@ -311,7 +309,7 @@ impl DirectRun {
             steps: self.steps,
             episodes: self.episodes,
             train: TrainFigures {
-                window: self.records.len().min(b.log.window),
+                window: self.curve.in_window(),
                 mean_return,
                 success_rate,
             },
@@ -353,7 +351,7 @@ impl DirectRun {
             write_atomic(&f.dir.join(rundir::SUMMARY), &text)?;
             if self.exp.body.log.plots {
                 monitor.phase("plots");
-                plot::learning_curve(&f.dir.join(rundir::CURVE_PNG), &self.records, &self.exp)?;
+                plot::learning_curve(&f.dir.join(rundir::CURVE_PNG), &self.curve, &self.exp)?;
                 if let Some(table) = self.learner.table() {
                     plot::table_heatmap(&f.dir.join(rundir::TABLE_PNG), &table, &self.exp)?;
                 }

@@ -1,6 +1,5 @@
 //! The evaluation phase: the learned policy run for a number of episodes without learning.
 
-use super::curve::EpisodeRecord;
 use super::error::ExperimentError;
 use super::rundir::CsvLog;
 use super::summary::EvalFigures;
@@ -31,7 +30,7 @@ pub fn evaluate(
     greedy: bool,
     mut log: Option<&mut CsvLog>,
 ) -> Result<EvalFigures, ExperimentError> {
-    let mut records = Vec::new();
+    let mut stats = Stats::default();
     for episode in 1..=episodes {
         let first = env.reset();
         let mut state = discrete(env, &first)?;
@@ -56,27 +55,43 @@ pub fn evaluate(
                 u8::from(success)
             ))?;
         }
-        records.push(EpisodeRecord {
-            episode,
-            end_step: 0,
-            length,
-            ret,
-            success,
-        });
+        stats.add(ret, length, success);
     }
-    Ok(figures(&records, greedy))
+    Ok(stats.figures(greedy))
 }
 
-fn figures(records: &[EpisodeRecord], greedy: bool) -> EvalFigures {
-    let n = records.len().max(1) as f64;
-    let mean = records.iter().map(|r| r.ret).sum::<f64>() / n;
-    let var = records.iter().map(|r| (r.ret - mean).powi(2)).sum::<f64>() / n;
-    EvalFigures {
-        episodes: records.len() as u64,
-        greedy,
-        success_rate: records.iter().filter(|r| r.success).count() as f64 / n,
-        mean_return: mean,
-        std_return: var.sqrt(),
-        mean_length: records.iter().map(|r| r.length as f64).sum::<f64>() / n,
+/// Running figures of the episodes (no per-episode memory, however many there are).
+#[derive(Debug, Default)]
+struct Stats {
+    n: u64,
+    wins: u64,
+    length: u64,
+    sum: f64,
+    /// Welford's running mean and sum of squared deviations, for the standard deviation.
+    mean: f64,
+    m2: f64,
+}
+
+impl Stats {
+    fn add(&mut self, ret: f64, length: u64, success: bool) {
+        self.n += 1;
+        self.wins += u64::from(success);
+        self.length = self.length.saturating_add(length);
+        self.sum += ret;
+        let delta = ret - self.mean;
+        self.mean += delta / self.n as f64;
+        self.m2 += delta * (ret - self.mean);
+    }
+
+    fn figures(&self, greedy: bool) -> EvalFigures {
+        let n = self.n.max(1) as f64;
+        EvalFigures {
+            episodes: self.n,
+            greedy,
+            success_rate: self.wins as f64 / n,
+            mean_return: self.sum / n,
+            std_return: (self.m2 / n).sqrt(),
+            mean_length: self.length as f64 / n,
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! map with each state's greedy action marked.
 
 use super::config::Experiment;
-use super::curve::EpisodeRecord;
+use super::curve::Curve;
 use super::error::ExperimentError;
 use super::fonts::{self, FAMILY};
 use crate::learn::QTable;
@@ -11,8 +11,6 @@ use std::path::Path;
 
 /// Size of the learning curve's image.
 const CURVE_SIZE: (u32, u32) = (1000, 700);
-/// Most points drawn per series; longer runs are drawn every k-th episode.
-const MAX_POINTS: usize = 4000;
 /// Caption and label sizes in pixels.
 const CAPTION_PX: u32 = 22;
 const LABEL_PX: u32 = 15;
@@ -34,28 +32,21 @@ fn plot_err(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> ExperimentError +
 
 /// `curve.png`: the return of each episode with its moving mean (top) and the moving success rate
 /// (bottom), over the episodes of learning.
-pub fn learning_curve(
-    path: &Path,
-    records: &[EpisodeRecord],
-    exp: &Experiment,
-) -> Result<(), ExperimentError> {
+pub fn learning_curve(path: &Path, curve: &Curve, exp: &Experiment) -> Result<(), ExperimentError> {
     let err = plot_err(path);
     let text = fonts::available();
     let window = exp.body.log.window;
     let root = BitMapBackend::new(path, CURVE_SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let (top, bottom) = root.split_vertically(CURVE_SIZE.1 * 3 / 5);
-    let every = records.len().div_ceil(MAX_POINTS).max(1);
-    let moving: Vec<(f64, f64, f64)> = (0..records.len())
-        .filter(|i| i % every == every - 1 || *i + 1 == records.len())
-        .map(|i| {
-            let (m, s) = super::curve::window_figures(&records[..=i], window);
-            (records[i].episode as f64, m, s)
-        })
+    let (series, every_episode) = curve.series();
+    let moving: Vec<(f64, f64, f64)> = series
+        .iter()
+        .map(|p| (p.episode as f64, p.mean_return, p.success_rate))
         .collect();
-    let x_max = records.last().map_or(1.0, |r| r.episode as f64).max(1.0);
-    let (lo, hi) = records.iter().fold((0.0f64, 0.0f64), |(lo, hi), r| {
-        (lo.min(r.ret), hi.max(r.ret))
+    let x_max = (curve.episodes() as f64).max(1.0);
+    let (lo, hi) = series.iter().fold((0.0f64, 0.0f64), |(lo, hi), p| {
+        (lo.min(p.ret), hi.max(p.ret))
     });
     let (lo, hi) = if hi > lo {
         (lo, hi)
@@ -66,7 +57,7 @@ pub fn learning_curve(
 
     let mut chart = ChartBuilder::on(&top);
     chart
-        .margin(12)
+        .margin(12).margin_right(36)
         .x_label_area_size(if text { 30 } else { 5 })
         .y_label_area_size(if text { 60 } else { 5 });
     if text {
@@ -90,8 +81,8 @@ pub fn learning_curve(
             .draw()
             .map_err(|e| err(&e))?;
     }
-    if records.len() <= MAX_POINTS {
-        let raw = records.iter().map(|r| {
+    if every_episode {
+        let raw = series.iter().map(|r| {
             Circle::new(
                 (r.episode as f64, r.ret),
                 1,
@@ -121,7 +112,7 @@ pub fn learning_curve(
 
     let mut chart = ChartBuilder::on(&bottom);
     chart
-        .margin(12)
+        .margin(12).margin_right(36)
         .x_label_area_size(if text { 40 } else { 5 })
         .y_label_area_size(if text { 60 } else { 5 });
     let mut chart = chart
