@@ -3,7 +3,8 @@
 //!
 //! To add a kind: a variant of [`Kind`] (its name in the file), a runner that implements [`Run`] (the
 //! `on-device` one: `LearnStart` over the session, emulated minutes of learning with `RewardStatsRead`
-//! each minute into the run directory's `minutes.csv`, `LearnStop`, the test phase, `QTableRead` for
+//! each minute into the run directory's `minutes.csv` ([`super::minutes::MinuteCurve`] writes its lines
+//! and draws `minutes.png`), `LearnStop`, the test phase, `QTableRead` for
 //! `table.json`), and its arms in [`create`] and [`resume`].
 
 use super::config::{Experiment, Kind};

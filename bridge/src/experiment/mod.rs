@@ -82,6 +82,7 @@ pub mod fonts;
 pub mod kinds;
 pub mod learners;
 pub mod load;
+pub mod minutes;
 pub mod monitor;
 pub mod overrides;
 pub mod plot;

@@ -10,6 +10,7 @@
 //! | `eval.csv` | a line per episode of the evaluation phase |
 //! | `summary.json` | the figures, and the target's |
 //! | `curve.png`, `table.png` | the learning curve; the table as a heat map with the greedy action marked |
+//! | `minutes.csv`, `minutes.png` | runs with emulated time: the reward per emulated minute ([`super::minutes`]) |
 //!
 //! JSON and TOML files are replaced atomically (a temporary file in the same folder, synced, renamed
 //! over the old one). The CSVs are appended to; a checkpoint records their lengths, and a resumed run cuts
