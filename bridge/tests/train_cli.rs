@@ -219,9 +219,16 @@ fn a_killed_run_resumed_ends_as_an_unbroken_one() {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    // Kill it once it has checkpointed (or let it finish if it is quicker than the poll).
-    while !killed.join("checkpoint.json").exists() && child.try_wait().unwrap().is_none() {
-        std::thread::sleep(std::time::Duration::from_millis(5));
+    // Kill it once it has checkpointed past the start (or let it finish if it is quicker than the poll).
+    let episodes = |dir: &Path| -> u64 {
+        let text = std::fs::read(dir.join("checkpoint.json")).unwrap_or_default();
+        serde_json::from_slice::<serde_json::Value>(&text)
+            .ok()
+            .and_then(|v| v["episodes"].as_u64())
+            .unwrap_or(0)
+    };
+    while episodes(&killed) < 100 && child.try_wait().unwrap().is_none() {
+        std::thread::sleep(std::time::Duration::from_millis(2));
     }
     let _ = child.kill();
     child.wait().unwrap();

@@ -111,6 +111,8 @@ impl DirectRun {
             steps: CsvLog::create(&dir.join(rundir::STEPS), rundir::STEPS_HEADER)?,
             curve: CsvLog::create(&dir.join(rundir::CURVE), rundir::CURVE_HEADER)?,
         });
+        // A first checkpoint at episode 0, so a run killed before its first periodic one resumes too.
+        run.checkpoint()?;
         Ok(run)
     }
 
