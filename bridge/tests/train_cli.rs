@@ -358,3 +358,25 @@ fn plots_are_drawn_without_a_font_too() {
         );
     }
 }
+
+#[test]
+fn a_damaged_run_directory_is_refused_with_what_to_do() {
+    let dir = scratch("damaged").join("run");
+    train(&dir, &["--pause-after", "200"]);
+    let curve = dir.join("curve.csv");
+    let text = std::fs::read_to_string(&curve).unwrap();
+    std::fs::write(&curve, &text[..text.len() / 2]).unwrap();
+    let out = tether(&["train", "-q", "--resume", dir.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("curve.csv") && err.contains("start the run again"),
+        "{err}"
+    );
+    std::fs::write(dir.join("checkpoint.json"), b"{ not json").unwrap();
+    let err = String::from_utf8_lossy(
+        &tether(&["train", "-q", "--resume", dir.to_str().unwrap()]).stderr,
+    )
+    .into_owned();
+    assert!(err.contains("checkpoint.json is damaged"), "{err}");
+}

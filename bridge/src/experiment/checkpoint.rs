@@ -48,7 +48,10 @@ impl Checkpoint {
         }
         let text = std::fs::read(&path).map_err(ExperimentError::io("reading", &path))?;
         let c: Self = serde_json::from_slice(&text).map_err(|e| {
-            ExperimentError::run_dir(dir, format!("checkpoint.json is damaged: {e}"))
+            ExperimentError::run_dir(
+                dir,
+                format!("checkpoint.json is damaged ({e}): start the run again with another --out"),
+            )
         })?;
         if c.format != FORMAT {
             return Err(ExperimentError::run_dir(

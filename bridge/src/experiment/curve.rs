@@ -189,7 +189,10 @@ fn parse(line: &str) -> Option<EpisodeRecord> {
 fn damaged(path: &Path, why: &str) -> ExperimentError {
     ExperimentError::run_dir(
         path.parent().unwrap_or(Path::new(".")),
-        format!("{} is damaged ({why})", path.display()),
+        format!(
+            "{} is damaged ({why}): start the run again with another --out",
+            path.display()
+        ),
     )
 }
 
