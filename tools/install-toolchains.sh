@@ -4,7 +4,8 @@
 #   PIC:  gputils 1.4.0 (assembler / linker), and sdcc 4.2.0 with the pic14 port, which Debian's package
 #         lacks: tools/build-sdcc-pic14.sh rebuilds it from Debian's source into a cache (~5 min once)
 #   oracles: simavr 1.6 + libsimavr-dev (the ATmega328P reference), gpsim 0.31 (the PIC16F877 one)
-#   and what the tests build with: make, gcc, pkg-config, libelf-dev, python3 with venv and pip.
+#   and what the tests build with: make, gcc, pkg-config, libelf-dev, python3 with venv and pip, and a
+#   font for the plots (fonts-dejavu-core).
 #
 # Usage: tools/install-toolchains.sh [--no-pic-c]    (root or sudo; network for apt and the sdcc source)
 #   --no-pic-c   skip the sdcc pic14 build (the committed PIC images still run; only rebuilding them needs it)
@@ -28,7 +29,7 @@ echo "== apt-get: AVR (gcc-avr, avr-libc, binutils-avr), simavr, PIC (gputils, g
 $SUDO apt-get update -qq
 $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
     make gcc pkg-config gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev gputils gpsim \
-    python3 python3-venv python3-pip >/dev/null
+    python3 python3-venv python3-pip fonts-dejavu-core >/dev/null
 
 if [ "$PIC_C" = 1 ]; then
     echo "== sdcc with the pic14 port (cached)"

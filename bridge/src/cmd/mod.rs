@@ -4,10 +4,14 @@ use clap::{Parser, Subcommand};
 mod budget;
 mod device;
 mod emulate;
+mod eval;
 mod identify;
 mod monitor;
 mod ping;
 mod ports;
+mod progress;
+mod sweep;
+mod train;
 mod world;
 
 /// tether connects reinforcement learners on a PC to small robots' microcontrollers over serial links, and
@@ -25,7 +29,9 @@ mod world;
     tether identify --device emulated:atmega328p:firmware/images/atmega328p/io-server-alice.elf\n  \
     tether ping --port /dev/ttyACM0                                 round trips next to the wire limit\n  \
     tether budget firmware/images/atmega328p/io-server-alice.elf     flash / RAM like the Arduino IDE\n  \
-    tether world --world alice-x-maze --policy reflex                watch Alice drive in her maze\n\n\
+    tether world --world alice-x-maze --policy reflex                watch Alice drive in her maze\n  \
+    tether train                                                    the default experiment into runs/\n  \
+    tether sweep experiments/frozen-lake-q.toml --seeds 3           its [sweep] grid, on every core\n\n\
     Each command's --help is its manual."
 )]
 pub struct Cli {
@@ -35,8 +41,9 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Train a learner on a robot (real or emulated). Not built yet: prints the plan.
-    Train,
+    Train(train::Cmd),
+    Eval(eval::Cmd),
+    Sweep(sweep::Cmd),
     Emulate(emulate::Cmd),
     Budget(budget::Cmd),
     Ports(ports::Cmd),
@@ -50,11 +57,9 @@ impl Cli {
     /// Run the chosen subcommand.
     pub fn run(self) -> anyhow::Result<()> {
         match self.command {
-            Command::Train => {
-                println!("tether train: the training loop lands with the bridge and learners issues.");
-                println!("Today: `tether emulate --mcu atmega328p --image <prog.elf>` runs firmware in the emulator.");
-                Ok(())
-            }
+            Command::Train(cmd) => cmd.run(),
+            Command::Eval(cmd) => cmd.run(),
+            Command::Sweep(cmd) => cmd.run(),
             Command::Emulate(cmd) => cmd.run(),
             Command::Budget(cmd) => cmd.run(),
             Command::Ports(cmd) => cmd.run(),
