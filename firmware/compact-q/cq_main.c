@@ -115,6 +115,48 @@ static uint16_t minute_ms;
 static int16_t minute_sum;
 static uint8_t ticks_seen;
 
+/* The minute record goes to EEPROM in the background (a write takes 4 ms on
+ * the PIC, 3.4 ms on the ATmega: three of them would block the main loop for
+ * 120 received bytes at 115200 baud, more than the receive ring holds). */
+#define EE_QUEUE 4u
+static uint8_t ee_q_addr[EE_QUEUE];
+static uint8_t ee_q_val[EE_QUEUE];
+static uint8_t ee_q_len;
+static uint8_t ee_q_pos;
+
+/* Starts the next queued write if the EEPROM is free. */
+static void ee_service(void)
+{
+    if (ee_q_pos >= ee_q_len || hal_ee_busy()) {
+        return;
+    }
+    hal_ee_write(ee_q_addr[ee_q_pos], ee_q_val[ee_q_pos]);
+    ee_q_pos++;
+    if (ee_q_pos >= ee_q_len) {
+        ee_q_pos = 0u;
+        ee_q_len = 0u;
+    }
+}
+
+/* Writes whatever is queued, waiting: before anything reads or writes the
+ * EEPROM on a request. */
+static void ee_flush(void)
+{
+    while (ee_q_len != 0u) {
+        ee_service();
+    }
+}
+
+static void ee_queue(uint8_t addr, uint8_t v)
+{
+    if (ee_q_len >= EE_QUEUE) {
+        ee_flush();
+    }
+    ee_q_addr[ee_q_len] = addr;
+    ee_q_val[ee_q_len] = v;
+    ee_q_len++;
+}
+
 static void reply_error(uint8_t seq, uint8_t code)
 {
     cq_begin(seq, K_ERROR);
@@ -198,10 +240,10 @@ static void count_reward(void)
     minute_ms -= MINUTE_MS;
     if (cq_minutes < CQ_EE_MINUTES) {
         uint8_t at = (uint8_t)(CQ_EE_SUMS + cq_minutes + cq_minutes);
-        hal_ee_write(at, (uint8_t)minute_sum);
-        hal_ee_write((uint8_t)(at + 1u), (uint8_t)((uint16_t)minute_sum >> 8));
+        ee_queue(at, (uint8_t)minute_sum);
+        ee_queue((uint8_t)(at + 1u), (uint8_t)((uint16_t)minute_sum >> 8));
         cq_minutes++;
-        hal_ee_write(CQ_EE_MINUTES_ADDR, cq_minutes);
+        ee_queue(CQ_EE_MINUTES_ADDR, cq_minutes);
     }
     minute_sum = 0;
 }
@@ -436,6 +478,7 @@ static void request(void)
         reply_error(seq, E_UNKNOWN);
         return;
     }
+    ee_flush();
     if (kind == K_IDENTITY_REQUEST || kind == K_LEARN_STOP || kind == K_POLICY_SAVE
         || kind == K_POLICY_LOAD) {
         if (cq_rd_pos != cq_rx_len) {
@@ -542,6 +585,10 @@ int main(void)
         }
         if (cycle_due()) {
             cq_step();
+        }
+        ee_service();
+        if (ee_q_len == 0u) {
+            hal_idle();
         }
     }
 }

@@ -54,6 +54,12 @@ uint8_t hal_ee_read(uint8_t addr);
 /** Writes EEPROM byte `addr` (waits for the previous write, then starts
  *  this one; skipped when the byte already holds `v`, to spare wear). */
 void hal_ee_write(uint8_t addr, uint8_t v);
+/** Non-zero while an EEPROM write is in progress. */
+uint8_t hal_ee_busy(void);
+/** Waits for the next interrupt when no received byte is waiting (the
+ *  ATmega328P sleeps in idle mode; the PIC16F877 returns at once: TMR1 in
+ *  synchronous mode stops while it sleeps). */
+void hal_idle(void);
 /** Microseconds since reset (wraps after about 71.6 minutes). */
 uint32_t hal_time_us(void);
 

@@ -5,6 +5,7 @@
 #include <avr/eeprom.h>
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/sleep.h>
 
 /* 115200 baud with U2X0: 16 MHz / (8 * (16 + 1)) = 117647 (+2.1 %), as io-server. */
 #define UBRR_115200 16u
@@ -98,6 +99,26 @@ void hal_motors(uint8_t action)
 void hal_step_toggle(void)
 {
     PINB = CQ_STEP_MARKER; /* writing 1 to PINx toggles the pin */
+}
+
+void hal_idle(void)
+{
+    cli();
+    if (hal_ring_head == hal_ring_tail) {
+        /* sei takes effect after the next instruction, so no interrupt slips in between the check
+         * and the sleep (datasheet 7.1, and avr-libc's sleep.h example). */
+        set_sleep_mode(SLEEP_MODE_IDLE);
+        sleep_enable();
+        sei();
+        sleep_cpu();
+        sleep_disable();
+    }
+    sei();
+}
+
+uint8_t hal_ee_busy(void)
+{
+    return (uint8_t)(EECR & (1u << EEPE));
 }
 
 uint8_t hal_ee_read(uint8_t addr)

@@ -127,6 +127,15 @@ void hal_step_toggle(void)
     PORTB ^= CQ_STEP_MARKER;
 }
 
+void hal_idle(void)
+{
+}
+
+uint8_t hal_ee_busy(void)
+{
+    return (uint8_t)(EECON1 & EECON1_WR_MASK);
+}
+
 uint8_t hal_ee_read(uint8_t addr)
 {
     while (EECON1 & EECON1_WR_MASK) {
