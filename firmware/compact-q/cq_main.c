@@ -249,7 +249,7 @@ static void count_reward(void)
 }
 
 /* One learning cycle. */
-void cq_step(void)
+CQ_NOINLINE void cq_step(void)
 {
     uint8_t y = sense();
     uint8_t a;

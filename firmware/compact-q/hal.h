@@ -21,6 +21,14 @@
 #error "compact-q builds for the PIC16F877 (sdcc -mpic14) or the ATmega328P (avr-gcc)"
 #endif
 
+/** Keeps a function out of line (avr-gcc would inline cq_step into main;
+ *  the tests and a logic analyser time it from its entry to its return). */
+#if defined(__GNUC__)
+#define CQ_NOINLINE __attribute__((noinline))
+#else
+#define CQ_NOINLINE
+#endif
+
 /** Timer tick: the learning cycle is counted in these. */
 #define HAL_TICK_MS 10u
 /** Receive ring (a power of two). */

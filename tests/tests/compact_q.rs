@@ -255,3 +255,30 @@ fn out_of_range_requests_are_refused() {
     };
     assert!(sums.is_empty());
 }
+
+fn step_budget(mcu: Mcu) {
+    let (mut dev, _) = Dev::booted(mcu);
+    dev.set_sensors([NEAR, CLEAR, HIT, NEAR]);
+    assert_eq!(dev.request(1, Body::LearnStart { params: paper_params(5) }), Body::Ack);
+    let mut cycles = dev.step_cycles(40);
+    cycles.sort_unstable();
+    let period = mcu.cycle_hz() / 5; // 200 ms
+    let (min, median, max) = (cycles[0], cycles[cycles.len() / 2], cycles[cycles.len() - 1]);
+    eprintln!(
+        "{mcu:?}: cq_step {min} / {median} / {max} cycles (min / median / max), {:.2} % of the 200 ms cycle at most",
+        max as f64 * 100.0 / period as f64
+    );
+    // The budget CI holds every image to: a step within half its period (and far within, here).
+    assert!(max * 20 < period, "a learning cycle's work takes {max} of {period} cycles");
+    assert!(!dev.hw_stack_overflowed());
+}
+
+#[test]
+fn pic_step_fits_the_cycle() {
+    step_budget(Mcu::Pic);
+}
+
+#[test]
+fn avr_step_fits_the_cycle() {
+    step_budget(Mcu::Avr);
+}

@@ -352,6 +352,42 @@ impl Dev {
         env.body
     }
 
+    /// Cycles of `samples` learning cycles' work: from the entry of `cq_step` to its return (timer
+    /// and receive interrupts that land inside included), the next `samples` times it runs.
+    pub fn step_cycles(&mut self, samples: usize) -> Vec<u64> {
+        let limit = |c: u64, hz: u64| c + hz;
+        let mut out = Vec::with_capacity(samples);
+        for _ in 0..samples {
+            match &mut self.chip {
+                Chip::Pic(b) => {
+                    let entry = self.symbols.iter().find(|(n, _)| n == "_cq_step").map(|(_, a)| *a).expect("_cq_step in the map");
+                    let stop = b.run_until_pc(entry as u16, limit(b.cycles(), 1_000_000)).expect("runs");
+                    assert_eq!(stop, tether_emulator::pic14::RunStop::PcReached, "cq_step within a second");
+                    let start = b.cycles();
+                    let ret = b.cpu().stack().last().expect("a return address");
+                    let stop = b.run_until_pc(ret, limit(start, 1_000_000)).expect("runs");
+                    assert_eq!(stop, tether_emulator::pic14::RunStop::PcReached, "cq_step returns");
+                    out.push(b.cycles() - start);
+                }
+                Chip::Avr(b) => {
+                    let entry = self.symbols.iter().find(|(n, _)| n == "cq_step").map(|(_, a)| *a).expect("cq_step in the ELF");
+                    let stop = b.run_until_pc(entry, limit(b.cycles(), 16_000_000)).expect("runs");
+                    assert_eq!(stop, tether_emulator::avr::RunStop::PcReached, "cq_step within a second");
+                    let start = b.cycles();
+                    // CALL pushed the return word address big-endian above SP.
+                    let sp = usize::from(b.cpu().sp);
+                    let sram = b.sram();
+                    let ret_word = (u32::from(sram[sp + 1 - 0x100]) << 8) | u32::from(sram[sp + 2 - 0x100]);
+                    let stop = b.run_until_pc(ret_word * 2, limit(start, 16_000_000)).expect("runs");
+                    assert_eq!(stop, tether_emulator::avr::RunStop::PcReached, "cq_step returns");
+                    out.push(b.cycles() - start);
+                }
+            }
+            self.collect();
+        }
+        out
+    }
+
     /// Power cycle: RAM and registers lost, EEPROM kept; returns the boot Identity.
     pub fn power_cycle(&mut self) -> Envelope {
         let eeprom = self.eeprom();
