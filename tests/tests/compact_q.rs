@@ -14,20 +14,46 @@ const HIT: u8 = HIT_THRESHOLD + 10;
 fn identity_and_ping(mcu: Mcu) {
     let (mut dev, boot) = Dev::booted(mcu);
     assert_eq!(boot.seq, 0);
-    let Body::Identity { firmware, mcu: wire_mcu, max_frame, capabilities, .. } = boot.body.clone() else {
+    let Body::Identity {
+        firmware,
+        mcu: wire_mcu,
+        max_frame,
+        capabilities,
+        ..
+    } = boot.body.clone()
+    else {
         panic!("boot frame: {boot:?}");
     };
     assert_eq!(firmware.as_str(), "compact-q");
-    assert_eq!(wire_mcu, if mcu == Mcu::Pic { WireMcu::Pic16f877 } else { WireMcu::Atmega328p });
+    assert_eq!(
+        wire_mcu,
+        if mcu == Mcu::Pic {
+            WireMcu::Pic16f877
+        } else {
+            WireMcu::Atmega328p
+        }
+    );
     assert_eq!(max_frame, 26);
     assert_eq!(capabilities, 0x38);
     assert_eq!(dev.request(5, Body::IdentityRequest), boot.body);
-    let Body::Pong { host_time_us, device_time_us } = dev.request(6, Body::Ping { host_time_us: 0xDEAD_BEEF }) else {
+    let Body::Pong {
+        host_time_us,
+        device_time_us,
+    } = dev.request(
+        6,
+        Body::Ping {
+            host_time_us: 0xDEAD_BEEF,
+        },
+    )
+    else {
         panic!("no Pong");
     };
     assert_eq!(host_time_us, 0xDEAD_BEEF);
     let now_us = dev.cycles() * 1_000_000 / mcu.cycle_hz();
-    assert!(device_time_us as u64 <= now_us && device_time_us as u64 + 20_000 > now_us, "{device_time_us} vs {now_us}");
+    assert!(
+        device_time_us as u64 <= now_us && device_time_us as u64 + 20_000 > now_us,
+        "{device_time_us} vs {now_us}"
+    );
     assert!(!dev.hw_stack_overflowed());
 }
 
@@ -60,24 +86,38 @@ impl Corridor {
         [front, CLEAR, CLEAR, CLEAR]
     }
     fn act(&mut self, action: u8) {
-        self.distance = if action == 0 { self.distance.saturating_sub(1) } else { Self::OPEN };
+        self.distance = if action == 0 {
+            self.distance.saturating_sub(1)
+        } else {
+            Self::OPEN
+        };
     }
 }
 
 /// Runs `steps` learning cycles in the corridor (sensors set after each step-marker edge, so the
 /// next cycle reads them) and returns each cycle's reward as the firmware computes it (the host's
 /// prediction from the levels and the action before).
-fn run_corridor(dev: &mut Dev, world: &mut Corridor, steps: usize, prev: &mut Option<u8>) -> Vec<i8> {
+fn run_corridor(
+    dev: &mut Dev,
+    world: &mut Corridor,
+    steps: usize,
+    prev: &mut Option<u8>,
+) -> Vec<i8> {
     let mut rewards = Vec::with_capacity(steps);
     for _ in 0..steps {
         let levels = world.levels();
         dev.set_sensors(levels);
         let want = dev.marks.len() + 1;
-        assert!(dev.run_to_mark(want, dev.mcu.cycle_hz()), "a learning cycle within a second");
+        assert!(
+            dev.run_to_mark(want, dev.mcu.cycle_hz()),
+            "a learning cycle within a second"
+        );
         if let Some(a) = *prev {
             rewards.push(tether_bridge_reward(a, levels));
         }
-        let action = dev.motor_action().expect("the motors show an action after each cycle");
+        let action = dev
+            .motor_action()
+            .expect("the motors show an action after each cycle");
         world.act(action);
         *prev = Some(action);
     }
@@ -86,7 +126,9 @@ fn run_corridor(dev: &mut Dev, world: &mut Corridor, steps: usize, prev: &mut Op
 
 /// What a uniformly random policy earns in a minute of the corridor (fixed seed, host only).
 fn random_policy_minute(steps: usize) -> i16 {
-    let mut world = Corridor { distance: Corridor::OPEN };
+    let mut world = Corridor {
+        distance: Corridor::OPEN,
+    };
     let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
     let mut prev = None;
     let mut sum = 0i16;
@@ -123,33 +165,60 @@ fn learn_exploit_and_stats(mcu: Mcu, period_ms: u16) {
     let mut params = paper_params(0x5EED_0001);
     params.period_ms = period_ms;
     assert_eq!(dev.request(1, Body::LearnStart { params }), Body::Ack);
-    let mut world = Corridor { distance: Corridor::OPEN };
+    let mut world = Corridor {
+        distance: Corridor::OPEN,
+    };
     let mut prev = None;
     // Two minutes of learning, then one of exploiting.
     let mut rewards = run_corridor(&mut dev, &mut world, 2 * steps_per_minute, &mut prev);
     assert_eq!(dev.request(2, Body::LearnStop), Body::Ack);
     let table_at_stop = dev.read_table(3);
-    rewards.extend(run_corridor(&mut dev, &mut world, steps_per_minute + 1, &mut prev));
+    rewards.extend(run_corridor(
+        &mut dev,
+        &mut world,
+        steps_per_minute + 1,
+        &mut prev,
+    ));
     // Exploiting changes nothing in the table.
     assert_eq!(dev.read_table(4), table_at_stop);
     // The straight move won in the open (state 0); the punishment taught the near wall (state 1) to
     // turn.
     let row = |s: usize| &table_at_stop[s * 3..s * 3 + 3];
-    assert!(row(0)[0] > row(0)[1] && row(0)[0] > row(0)[2], "open corridor: {:?}", row(0));
-    assert!(row(1)[0] < row(1)[1].max(row(1)[2]), "wall near: {:?}", row(1));
+    assert!(
+        row(0)[0] > row(0)[1] && row(0)[0] > row(0)[2],
+        "open corridor: {:?}",
+        row(0)
+    );
+    assert!(
+        row(1)[0] < row(1)[1].max(row(1)[2]),
+        "wall near: {:?}",
+        row(1)
+    );
 
     // Per-minute sums: exactly what the host counted, minute by minute.
-    let Body::RewardStats { first_minute, total_minutes, sums } = dev.request(5, Body::RewardStatsRead { first_minute: 0 }) else {
+    let Body::RewardStats {
+        first_minute,
+        total_minutes,
+        sums,
+    } = dev.request(5, Body::RewardStatsRead { first_minute: 0 })
+    else {
         panic!("no RewardStats");
     };
     assert_eq!((first_minute, total_minutes), (0, 3));
-    let host: Vec<i16> = rewards.chunks(steps_per_minute).take(3).map(|m| m.iter().map(|&r| i16::from(r)).sum()).collect();
+    let host: Vec<i16> = rewards
+        .chunks(steps_per_minute)
+        .take(3)
+        .map(|m| m.iter().map(|&r| i16::from(r)).sum())
+        .collect();
     assert_eq!(sums.as_slice(), host.as_slice());
     // Exploiting the learned policy earns close to the corridor's best (7 of every 8 cycles forward:
     // 262 a minute at 200 ms) and far more than a random policy does.
     let best = (steps_per_minute * 7 / 8) as i16;
     let random = random_policy_minute(steps_per_minute);
-    assert!(sums[2] >= best - best / 10 && sums[2] > random + best / 3, "minutes {sums:?}, best {best}, random {random}");
+    assert!(
+        sums[2] >= best - best / 10 && sums[2] > random + best / 3,
+        "minutes {sums:?}, best {best}, random {random}"
+    );
     // The sums are in EEPROM (0x40 on, i16 little-endian) and survive a power cycle.
     let ee = dev.eeprom();
     assert_eq!(ee[0x3F], 3);
@@ -157,11 +226,19 @@ fn learn_exploit_and_stats(mcu: Mcu, period_ms: u16) {
         assert_eq!(i16::from_le_bytes([ee[0x40 + 2 * i], ee[0x41 + 2 * i]]), *s);
     }
     dev.power_cycle();
-    let Body::RewardStats { total_minutes, sums: after, .. } = dev.request(6, Body::RewardStatsRead { first_minute: 1 }) else {
+    let Body::RewardStats {
+        total_minutes,
+        sums: after,
+        ..
+    } = dev.request(6, Body::RewardStatsRead { first_minute: 1 })
+    else {
         panic!("no RewardStats after the power cycle");
     };
     assert_eq!((total_minutes, after.as_slice()), (3, &host[1..]));
-    assert!(!dev.hw_stack_overflowed(), "the PIC's hardware stack overflowed");
+    assert!(
+        !dev.hw_stack_overflowed(),
+        "the PIC's hardware stack overflowed"
+    );
 }
 
 #[test]
@@ -180,11 +257,18 @@ fn save_load_round_trip(mcu: Mcu) {
     let (mut dev, _) = Dev::booted(mcu);
     dev.keep_marks = true;
     // Nothing saved yet.
-    assert_eq!(dev.request(1, Body::PolicyLoad), Body::Error { code: ErrorCode::OutOfRange });
+    assert_eq!(
+        dev.request(1, Body::PolicyLoad),
+        Body::Error {
+            code: ErrorCode::OutOfRange
+        }
+    );
     let mut params = paper_params(77);
     params.period_ms = 50;
     assert_eq!(dev.request(2, Body::LearnStart { params }), Body::Ack);
-    let mut world = Corridor { distance: Corridor::OPEN };
+    let mut world = Corridor {
+        distance: Corridor::OPEN,
+    };
     let mut prev = None;
     run_corridor(&mut dev, &mut world, 300, &mut prev);
     assert_eq!(dev.request(3, Body::LearnStop), Body::Ack);
@@ -241,16 +325,42 @@ fn out_of_range_requests_are_refused() {
     .into_iter()
     .enumerate()
     {
-        assert_eq!(dev.request(i as u8, body), Body::Error { code: ErrorCode::OutOfRange });
+        assert_eq!(
+            dev.request(i as u8, body),
+            Body::Error {
+                code: ErrorCode::OutOfRange
+            }
+        );
     }
     // Not a compact-q request.
-    assert_eq!(dev.request(20, Body::Observe), Body::Error { code: ErrorCode::UnknownMessage });
+    assert_eq!(
+        dev.request(20, Body::Observe),
+        Body::Error {
+            code: ErrorCode::UnknownMessage
+        }
+    );
     // The end of the table: fewer cells than asked.
-    let Body::QTableChunk { offset: 40, total: 45, values } = dev.request(21, Body::QTableRead { offset: 40, len: 32 }) else {
+    let Body::QTableChunk {
+        offset: 40,
+        total: 45,
+        values,
+    } = dev.request(
+        21,
+        Body::QTableRead {
+            offset: 40,
+            len: 32,
+        },
+    )
+    else {
         panic!("no chunk at 40");
     };
     assert_eq!(values.as_slice(), &[0; 5]);
-    let Body::RewardStats { first_minute: 9, total_minutes: 0, sums } = dev.request(22, Body::RewardStatsRead { first_minute: 9 }) else {
+    let Body::RewardStats {
+        first_minute: 9,
+        total_minutes: 0,
+        sums,
+    } = dev.request(22, Body::RewardStatsRead { first_minute: 9 })
+    else {
         panic!("no RewardStats from minute 9");
     };
     assert!(sums.is_empty());
@@ -259,17 +369,32 @@ fn out_of_range_requests_are_refused() {
 fn step_budget(mcu: Mcu) {
     let (mut dev, _) = Dev::booted(mcu);
     dev.set_sensors([NEAR, CLEAR, HIT, NEAR]);
-    assert_eq!(dev.request(1, Body::LearnStart { params: paper_params(5) }), Body::Ack);
+    assert_eq!(
+        dev.request(
+            1,
+            Body::LearnStart {
+                params: paper_params(5)
+            }
+        ),
+        Body::Ack
+    );
     let mut cycles = dev.step_cycles(40);
     cycles.sort_unstable();
     let period = mcu.cycle_hz() / 5; // 200 ms
-    let (min, median, max) = (cycles[0], cycles[cycles.len() / 2], cycles[cycles.len() - 1]);
+    let (min, median, max) = (
+        cycles[0],
+        cycles[cycles.len() / 2],
+        cycles[cycles.len() - 1],
+    );
     eprintln!(
         "{mcu:?}: cq_step {min} / {median} / {max} cycles (min / median / max), {:.2} % of the 200 ms cycle at most",
         max as f64 * 100.0 / period as f64
     );
     // The budget CI holds every image to: a step within half its period (and far within, here).
-    assert!(max * 20 < period, "a learning cycle's work takes {max} of {period} cycles");
+    assert!(
+        max * 20 < period,
+        "a learning cycle's work takes {max} of {period} cycles"
+    );
     assert!(!dev.hw_stack_overflowed());
 }
 

@@ -20,7 +20,9 @@ mod cq_dev;
 use std::collections::VecDeque;
 
 use cq_dev::{Dev, Mcu, paper_params};
-use tether_protocol::{Body, Decoder, Envelope, ErrorCode, MAX_FRAME, PinMode, decode_payload, encode, encode_raw};
+use tether_protocol::{
+    Body, Decoder, Envelope, ErrorCode, MAX_FRAME, PinMode, decode_payload, encode, encode_raw,
+};
 
 /// The firmware's decoder size (CQ_RX_BUF).
 const DEVICE_BUF: usize = 24;
@@ -72,9 +74,18 @@ fn index_of(rest: &[u8]) -> Option<u64> {
 
 /// What compact-q answers a frame with a good CRC (`payload`), per cq_main.c's `request`.
 fn predict(payload: &[u8], identity: &Body, policy_saved: bool) -> Expect {
-    let error = |seq, code| Expect::Exact(Envelope { seq, body: Body::Error { code } });
-    let Some(&seq) = payload.first() else { return error(0, ErrorCode::Undecodable) };
-    let Some(index) = index_of(&payload[1..]) else { return error(seq, ErrorCode::Undecodable) };
+    let error = |seq, code| {
+        Expect::Exact(Envelope {
+            seq,
+            body: Body::Error { code },
+        })
+    };
+    let Some(&seq) = payload.first() else {
+        return error(0, ErrorCode::Undecodable);
+    };
+    let Some(index) = index_of(&payload[1..]) else {
+        return error(seq, ErrorCode::Undecodable);
+    };
     if index >= 33 || !TAKEN.contains(&(index as u8)) {
         return error(seq, ErrorCode::UnknownMessage);
     }
@@ -90,11 +101,17 @@ fn predict(payload: &[u8], identity: &Body, policy_saved: bool) -> Expect {
                 && params.actions == 3
                 && params.q_init <= params.q_max
                 && (20..=60_000).contains(&params.period_ms);
-            if ok { Expect::Reply(seq, env.body) } else { error(seq, ErrorCode::OutOfRange) }
+            if ok {
+                Expect::Reply(seq, env.body)
+            } else {
+                error(seq, ErrorCode::OutOfRange)
+            }
         }
         Body::PolicyLoad if !policy_saved => error(seq, ErrorCode::OutOfRange),
         Body::LearnStop | Body::PolicySave | Body::PolicyLoad => exact(Body::Ack),
-        Body::QTableRead { offset, len } if offset > CELLS || len > 32 => error(seq, ErrorCode::OutOfRange),
+        Body::QTableRead { offset, len } if offset > CELLS || len > 32 => {
+            error(seq, ErrorCode::OutOfRange)
+        }
         body => Expect::Reply(seq, body),
     }
 }
@@ -106,17 +123,46 @@ fn check(got: &Envelope, want: &Expect, last_us: &mut u32) {
         Expect::Reply(seq, request) => {
             assert_eq!(got.seq, *seq, "seq of the reply to {request:?}: {got:?}");
             match (request, &got.body) {
-                (Body::Ping { host_time_us }, Body::Pong { host_time_us: echo, device_time_us }) => {
+                (
+                    Body::Ping { host_time_us },
+                    Body::Pong {
+                        host_time_us: echo,
+                        device_time_us,
+                    },
+                ) => {
                     assert_eq!(echo, host_time_us);
-                    assert!(*device_time_us >= *last_us, "device time went back: {device_time_us} < {last_us}");
+                    assert!(
+                        *device_time_us >= *last_us,
+                        "device time went back: {device_time_us} < {last_us}"
+                    );
                     *last_us = *device_time_us;
                 }
-                (Body::QTableRead { offset, len }, Body::QTableChunk { offset: o, total, values }) => {
+                (
+                    Body::QTableRead { offset, len },
+                    Body::QTableChunk {
+                        offset: o,
+                        total,
+                        values,
+                    },
+                ) => {
                     assert_eq!((o, *total), (offset, CELLS));
-                    assert_eq!(values.len(), usize::from(*len).min(usize::from(CELLS - offset)));
-                    assert!(values.iter().all(|&q| q <= 240), "a cell above q_max: {values:?}");
+                    assert_eq!(
+                        values.len(),
+                        usize::from(*len).min(usize::from(CELLS - offset))
+                    );
+                    assert!(
+                        values.iter().all(|&q| q <= 240),
+                        "a cell above q_max: {values:?}"
+                    );
                 }
-                (Body::RewardStatsRead { first_minute }, Body::RewardStats { first_minute: f, total_minutes, sums }) => {
+                (
+                    Body::RewardStatsRead { first_minute },
+                    Body::RewardStats {
+                        first_minute: f,
+                        total_minutes,
+                        sums,
+                    },
+                ) => {
                     assert_eq!(f, first_minute);
                     let n = total_minutes.saturating_sub(*first_minute).min(12);
                     assert_eq!(sums.len(), usize::from(n));
@@ -133,17 +179,53 @@ fn check(got: &Envelope, want: &Expect, last_us: &mut u32) {
 fn refused(rng: &mut Rng) -> (Body, ErrorCode) {
     let mut p = paper_params(rng.next() as u32);
     match rng.below(9) {
-        0 => p.states = if rng.below(2) == 0 { rng.below(15) as u8 } else { 16 + rng.below(240) as u8 },
-        1 => p.actions = if rng.below(2) == 0 { rng.below(3) as u8 } else { 4 + rng.below(252) as u8 },
+        0 => {
+            p.states = if rng.below(2) == 0 {
+                rng.below(15) as u8
+            } else {
+                16 + rng.below(240) as u8
+            }
+        }
+        1 => {
+            p.actions = if rng.below(2) == 0 {
+                rng.below(3) as u8
+            } else {
+                4 + rng.below(252) as u8
+            }
+        }
         2 => {
             p.q_max = rng.below(255) as u8;
             p.q_init = p.q_max + 1 + rng.below(u64::from(255 - p.q_max)) as u8;
         }
         3 => p.period_ms = rng.below(20) as u16,
         4 => p.period_ms = 60_001 + rng.below(5_535) as u16,
-        5 => return (Body::QTableRead { offset: 46 + rng.below(65_490) as u16, len: rng.below(33) as u8 }, ErrorCode::OutOfRange),
-        6 => return (Body::QTableRead { offset: rng.below(46) as u16, len: 33 + rng.below(223) as u8 }, ErrorCode::OutOfRange),
-        7 => return (Body::SetPinMode { pin: rng.byte(), mode: PinMode::Output }, ErrorCode::UnknownMessage),
+        5 => {
+            return (
+                Body::QTableRead {
+                    offset: 46 + rng.below(65_490) as u16,
+                    len: rng.below(33) as u8,
+                },
+                ErrorCode::OutOfRange,
+            );
+        }
+        6 => {
+            return (
+                Body::QTableRead {
+                    offset: rng.below(46) as u16,
+                    len: 33 + rng.below(223) as u8,
+                },
+                ErrorCode::OutOfRange,
+            );
+        }
+        7 => {
+            return (
+                Body::SetPinMode {
+                    pin: rng.byte(),
+                    mode: PinMode::Output,
+                },
+                ErrorCode::UnknownMessage,
+            );
+        }
         _ => {
             let body = match rng.below(4) {
                 0 => Body::Observe,
@@ -160,10 +242,17 @@ fn refused(rng: &mut Rng) -> (Body, ErrorCode) {
 /// A valid request whose reply is checked.
 fn checked(rng: &mut Rng) -> Body {
     match rng.below(4) {
-        0 => Body::Ping { host_time_us: rng.next() as u32 },
+        0 => Body::Ping {
+            host_time_us: rng.next() as u32,
+        },
         1 => Body::IdentityRequest,
-        2 => Body::QTableRead { offset: rng.below(46) as u16, len: rng.below(33) as u8 },
-        _ => Body::RewardStatsRead { first_minute: rng.below(4) as u16 },
+        2 => Body::QTableRead {
+            offset: rng.below(46) as u16,
+            len: rng.below(33) as u8,
+        },
+        _ => Body::RewardStatsRead {
+            first_minute: rng.below(4) as u16,
+        },
     }
 }
 
@@ -181,11 +270,22 @@ struct Tally {
 }
 
 fn hostile_stream(mcu: Mcu, default_frames: u64) {
-    let frames: u64 = std::env::var("COMPACT_Q_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(default_frames);
+    let frames: u64 = std::env::var("COMPACT_Q_FRAMES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default_frames);
     let (mut dev, boot) = Dev::booted(mcu);
     dev.set_sensors([30, 100, 20, 180]);
     // Learning runs through the whole stream.
-    assert_eq!(dev.request(1, Body::LearnStart { params: paper_params(0xBAD_5EED) }), Body::Ack);
+    assert_eq!(
+        dev.request(
+            1,
+            Body::LearnStart {
+                params: paper_params(0xBAD_5EED)
+            }
+        ),
+        Body::Ack
+    );
     let mut mirror: Decoder<DEVICE_BUF> = Decoder::new();
     let mut rng = Rng(0x00C0_FFEE_2777);
     let mut tally = Tally::default();
@@ -206,7 +306,14 @@ fn hostile_stream(mcu: Mcu, default_frames: u64) {
             }
             1 => {
                 tally.corrupted += 1;
-                let n = encode(&Envelope { seq, body: checked(&mut rng) }, &mut wire).expect("encodes");
+                let n = encode(
+                    &Envelope {
+                        seq,
+                        body: checked(&mut rng),
+                    },
+                    &mut wire,
+                )
+                .expect("encodes");
                 let mut b = wire[..n].to_vec();
                 let i = rng.below(n as u64 - 1) as usize;
                 match rng.below(3) {
@@ -234,12 +341,22 @@ fn hostile_stream(mcu: Mcu, default_frames: u64) {
                     p[1] = rng.byte();
                 }
                 let n = rng.below(18) as usize;
-                p.extend((0..n).map(|_| if rng.below(3) == 0 { rng.byte() | 0x80 } else { rng.byte() }));
+                p.extend((0..n).map(|_| {
+                    if rng.below(3) == 0 {
+                        rng.byte() | 0x80
+                    } else {
+                        rng.byte()
+                    }
+                }));
                 // Never a valid LearnStart / LearnStop / PolicySave by chance: those change the run's
                 // state. A byte more makes such a payload undecodable.
                 while matches!(
                     predict(&p, &boot.body, false),
-                    Expect::Reply(_, Body::LearnStart { .. }) | Expect::Exact(Envelope { body: Body::Ack, .. })
+                    Expect::Reply(_, Body::LearnStart { .. })
+                        | Expect::Exact(Envelope {
+                            body: Body::Ack,
+                            ..
+                        })
                 ) {
                     p.push(1);
                 }
@@ -254,7 +371,14 @@ fn hostile_stream(mcu: Mcu, default_frames: u64) {
             }
             _ => {
                 tally.checked += 1;
-                let n = encode(&Envelope { seq, body: checked(&mut rng) }, &mut wire).expect("encodes");
+                let n = encode(
+                    &Envelope {
+                        seq,
+                        body: checked(&mut rng),
+                    },
+                    &mut wire,
+                )
+                .expect("encodes");
                 wire[..n].to_vec()
             }
         };
@@ -265,10 +389,15 @@ fn hostile_stream(mcu: Mcu, default_frames: u64) {
             // Predict the replies from the same decoder the device runs.
             let mut expected: VecDeque<Expect> = VecDeque::new();
             for &byte in piece {
-                let Some(result) = mirror.push(byte) else { continue };
+                let Some(result) = mirror.push(byte) else {
+                    continue;
+                };
                 let want = match result {
                     Err(e) => match e.code() {
-                        Some(code) => Expect::Exact(Envelope { seq: 0, body: Body::Error { code } }),
+                        Some(code) => Expect::Exact(Envelope {
+                            seq: 0,
+                            body: Body::Error { code },
+                        }),
                         None => continue,
                     },
                     Ok(payload) => {
@@ -278,13 +407,22 @@ fn hostile_stream(mcu: Mcu, default_frames: u64) {
                             // run; the generator makes that vanishingly rare: say so if it happens.
                             panic!("the stream produced a valid LearnStart: {payload:02x?}");
                         }
-                        if let Expect::Exact(Envelope { body: Body::Ack, .. }) = w {
-                            panic!("the stream produced a valid LearnStop / PolicySave / PolicyLoad: {payload:02x?}");
+                        if let Expect::Exact(Envelope {
+                            body: Body::Ack, ..
+                        }) = w
+                        {
+                            panic!(
+                                "the stream produced a valid LearnStop / PolicySave / PolicyLoad: {payload:02x?}"
+                            );
                         }
                         w
                     }
                 };
-                if let Expect::Exact(Envelope { body: Body::Error { code }, .. }) = &want {
+                if let Expect::Exact(Envelope {
+                    body: Body::Error { code },
+                    ..
+                }) = &want
+                {
                     tally.errors[*code as usize] += 1;
                 }
                 expected.push_back(want);
@@ -292,7 +430,9 @@ fn hostile_stream(mcu: Mcu, default_frames: u64) {
             dev.send_raw(piece);
             // Every byte delivered and handled, and every reply in: a hang fails here.
             let deadline = dev.cycles() + mcu.cycle_hz() / 2;
-            while (dev.input_pending() > 0 || dev.inbox.len() < expected.len()) && dev.cycles() < deadline {
+            while (dev.input_pending() > 0 || dev.inbox.len() < expected.len())
+                && dev.cycles() < deadline
+            {
                 dev.run(quiet);
             }
             dev.run(quiet);
@@ -302,25 +442,57 @@ fn hostile_stream(mcu: Mcu, default_frames: u64) {
                 dev.inbox,
                 dev.c_global("hal_rx_lost"),
             );
-            assert_eq!(dev.c_global("hal_rx_lost"), 0, "unit {unit}: bytes lost receiving {piece:02x?} (replies {:?})", dev.inbox);
-            assert_eq!(dev.inbox.len(), expected.len(), "replies to {piece:02x?}: {:?}", dev.inbox);
+            assert_eq!(
+                dev.c_global("hal_rx_lost"),
+                0,
+                "unit {unit}: bytes lost receiving {piece:02x?} (replies {:?})",
+                dev.inbox
+            );
+            assert_eq!(
+                dev.inbox.len(),
+                expected.len(),
+                "replies to {piece:02x?}: {:?}",
+                dev.inbox
+            );
             for want in expected {
                 let got = dev.inbox.pop_front().expect("counted");
-                let env = got.msg.unwrap_or_else(|e| panic!("an undecodable reply ({e}) to {piece:02x?}"));
+                let env = got
+                    .msg
+                    .unwrap_or_else(|e| panic!("an undecodable reply ({e}) to {piece:02x?}"));
                 check(&env, &want, &mut last_us);
                 tally.replies += 1;
             }
         }
     }
     // Still learning, still answering, nothing lost, no reset, no stack overflow.
-    assert_eq!(dev.request(seq.wrapping_add(1), Body::IdentityRequest), boot.body);
+    assert_eq!(
+        dev.request(seq.wrapping_add(1), Body::IdentityRequest),
+        boot.body
+    );
     assert_eq!(dev.c_global("hal_rx_lost"), 0, "received bytes lost");
     assert_eq!(dev.c_global("cq_mode"), 1, "still learning");
     assert_eq!(dev.watchdog_resets(), 0);
-    assert!(!dev.hw_stack_overflowed(), "the PIC's hardware stack overflowed (peak {})", dev.max_hw_stack);
-    eprintln!("{mcu:?}: {frames} units, {tally:?}, hardware stack peak {}, {:.1} emulated s", dev.max_hw_stack, dev.cycles() as f64 / mcu.cycle_hz() as f64);
-    for code in [ErrorCode::BadCrc, ErrorCode::Undecodable, ErrorCode::UnknownMessage, ErrorCode::OutOfRange, ErrorCode::TooLong] {
-        assert!(tally.errors[code as usize] > 0 || frames < 1_000, "no {code:?} in the stream");
+    assert!(
+        !dev.hw_stack_overflowed(),
+        "the PIC's hardware stack overflowed (peak {})",
+        dev.max_hw_stack
+    );
+    eprintln!(
+        "{mcu:?}: {frames} units, {tally:?}, hardware stack peak {}, {:.1} emulated s",
+        dev.max_hw_stack,
+        dev.cycles() as f64 / mcu.cycle_hz() as f64
+    );
+    for code in [
+        ErrorCode::BadCrc,
+        ErrorCode::Undecodable,
+        ErrorCode::UnknownMessage,
+        ErrorCode::OutOfRange,
+        ErrorCode::TooLong,
+    ] {
+        assert!(
+            tally.errors[code as usize] > 0 || frames < 1_000,
+            "no {code:?} in the stream"
+        );
     }
 }
 

@@ -36,9 +36,9 @@ impl Script {
         let r = self.next() % 100;
         let band = self.next() % 60;
         match r {
-            0..=54 => band as u8,                              // 0..59: nothing there
-            55..=84 => OBSTACLE_THRESHOLD + band as u8,        // 77..136: an obstacle
-            _ => HIT_THRESHOLD + band as u8,                   // 154..213: too close
+            0..=54 => band as u8,                       // 0..59: nothing there
+            55..=84 => OBSTACLE_THRESHOLD + band as u8, // 77..136: an obstacle
+            _ => HIT_THRESHOLD + band as u8,            // 154..213: too close
         }
     }
     /// The four sensors, kept for a few cycles at a time as a robot's would be.
@@ -59,19 +59,41 @@ fn replay(dev: &mut Dev, twin: &mut CompactQ, script: &mut Script, steps: usize)
         }
         dev.set_sensors(levels);
         let want = dev.marks.len() + 1;
-        assert!(dev.run_to_mark(want, dev.mcu.cycle_hz()), "cycle {k}: no step mark within a second");
+        assert!(
+            dev.run_to_mark(want, dev.mcu.cycle_hz()),
+            "cycle {k}: no step mark within a second"
+        );
         let y = alice::state(levels);
         let steps_now = dev.c_global("cq_steps");
-        assert_eq!(steps_now, last_steps.wrapping_add(1), "cycle {k}: one learning cycle per step mark");
+        assert_eq!(
+            steps_now,
+            last_steps.wrapping_add(1),
+            "cycle {k}: one learning cycle per step mark"
+        );
         last_steps = steps_now;
-        assert_eq!(usize::from(dev.c_global("cq_state")), y, "cycle {k}: the firmware's state");
+        assert_eq!(
+            usize::from(dev.c_global("cq_state")),
+            y,
+            "cycle {k}: the firmware's state"
+        );
         if let Some((x, a)) = prev {
             let reward = f64::from(alice::reward(a, levels));
-            twin.learn(&Transition { state: x, action: a, reward, next_state: y, terminal: false }).expect("a valid transition");
+            twin.learn(&Transition {
+                state: x,
+                action: a,
+                reward,
+                next_state: y,
+                terminal: false,
+            })
+            .expect("a valid transition");
         }
         let a = twin.select(y).expect("a valid state");
         let shown = dev.motor_action().expect("the motors show an action");
-        assert_eq!(usize::from(shown), a, "cycle {k}: the device's action against the twin's (state {y})");
+        assert_eq!(
+            usize::from(shown),
+            a,
+            "cycle {k}: the device's action against the twin's (state {y})"
+        );
         prev = Some((y, a));
     }
     // Stop before the next cycle would learn from the last action (the host has no reward for it).
@@ -106,8 +128,16 @@ fn twin_run(mcu: Mcu, period_ms: u16, steps: usize, seed: u32) {
     replay(&mut dev, &mut twin, &mut script, steps);
     assert_same(&mut dev, &twin, "after learning");
     let busy = twin.cells().iter().filter(|&&q| q > 0).count();
-    assert!(busy >= 15, "the script reaches much of the table: {:?}", twin.cells());
-    assert!(twin.cells().iter().any(|&q| q >= 100), "some cells pass theta_q: {:?}", twin.cells());
+    assert!(
+        busy >= 15,
+        "the script reaches much of the table: {:?}",
+        twin.cells()
+    );
+    assert!(
+        twin.cells().iter().any(|&q| q >= 100),
+        "some cells pass theta_q: {:?}",
+        twin.cells()
+    );
 
     // Save, power cycle, load: learning resumes with the same table and the same random sequence.
     assert_eq!(dev.request(2, Body::PolicySave), Body::Ack);
@@ -116,7 +146,10 @@ fn twin_run(mcu: Mcu, period_ms: u16, steps: usize, seed: u32) {
     assert_eq!(dev.request(3, Body::PolicyLoad), Body::Ack);
     replay(&mut dev, &mut twin, &mut script, steps / 2);
     assert_same(&mut dev, &twin, "after the reload");
-    assert!(!dev.hw_stack_overflowed(), "the PIC's hardware stack overflowed");
+    assert!(
+        !dev.hw_stack_overflowed(),
+        "the PIC's hardware stack overflowed"
+    );
 }
 
 #[test]

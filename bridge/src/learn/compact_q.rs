@@ -79,7 +79,15 @@ pub struct CompactQConfig {
 impl Default for CompactQConfig {
     /// The paper's section 5.
     fn default() -> Self {
-        Self { q_init: 0, q_max: 240, theta_q: 100, v_high: 64, gamma_high: 2, v_low: 32, gamma_low: 1 }
+        Self {
+            q_init: 0,
+            q_max: 240,
+            theta_q: 100,
+            v_high: 64,
+            gamma_high: 2,
+            v_low: 32,
+            gamma_low: 1,
+        }
     }
 }
 
@@ -110,9 +118,18 @@ const MAX_ACTIONS: usize = 255;
 impl CompactQ {
     /// A learner for `states` x `actions` with `config`, its PRNG seeded from `seed` as the firmware's
     /// LearnStart does.
-    pub fn new(states: usize, actions: usize, config: CompactQConfig, seed: u32) -> Result<Self, LearnError> {
+    pub fn new(
+        states: usize,
+        actions: usize,
+        config: CompactQConfig,
+        seed: u32,
+    ) -> Result<Self, LearnError> {
         if states == 0 {
-            return Err(LearnError::BadParameter { name: "states", value: 0.0, why: "at least one state" });
+            return Err(LearnError::BadParameter {
+                name: "states",
+                value: 0.0,
+                why: "at least one state",
+            });
         }
         if actions == 0 || actions > MAX_ACTIONS {
             return Err(LearnError::BadParameter {
@@ -169,7 +186,11 @@ impl CompactQ {
         if cells.len() != self.cells.len() {
             return Err(LearnError::BadSave {
                 learner: NAME,
-                reason: format!("{} cells given, the table has {}", cells.len(), self.cells.len()),
+                reason: format!(
+                    "{} cells given, the table has {}",
+                    cells.len(),
+                    self.cells.len()
+                ),
             });
         }
         self.cells.copy_from_slice(cells);
@@ -241,11 +262,18 @@ impl CompactQ {
 
 /// The reward as the algorithm takes it: -1, 0 or +1 exactly.
 fn integer_reward(reward: f64) -> Result<i8, LearnError> {
-    match reward {
-        r if r == 1.0 => Ok(1),
-        r if r == 0.0 => Ok(0),
-        r if r == -1.0 => Ok(-1),
-        r => Err(LearnError::BadParameter { name: "reward", value: r, why: "compact Q-learning takes -1, 0 or +1" }),
+    if reward == 1.0 {
+        Ok(1)
+    } else if reward == 0.0 {
+        Ok(0)
+    } else if reward == -1.0 {
+        Ok(-1)
+    } else {
+        Err(LearnError::BadParameter {
+            name: "reward",
+            value: reward,
+            why: "compact Q-learning takes -1, 0 or +1",
+        })
     }
 }
 
@@ -280,10 +308,16 @@ impl Learner for CompactQ {
             cells: self.cells.clone(),
             rng: self.rng.state(),
         };
-        serde_json::to_value(saved).map_err(|e| LearnError::BadSave { learner: NAME, reason: e.to_string() })
+        serde_json::to_value(saved).map_err(|e| LearnError::BadSave {
+            learner: NAME,
+            reason: e.to_string(),
+        })
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError> {
-        let bad = |reason: String| LearnError::BadSave { learner: NAME, reason };
+        let bad = |reason: String| LearnError::BadSave {
+            learner: NAME,
+            reason,
+        };
         let s: Saved = serde_json::from_value(saved.clone()).map_err(|e| bad(e.to_string()))?;
         if s.learner != NAME {
             return Err(bad(format!("it was saved by {:?}", s.learner)));
@@ -383,14 +417,23 @@ mod tests {
         }
         // Expected 1/33, 10/33, 22/33 of 33,000: 1,000, 10,000, 22,000.
         for (got, want) in counts.iter().zip([1_000.0, 10_000.0, 22_000.0]) {
-            assert!((f64::from(*got) - want).abs() < want * 0.1 + 100.0, "{counts:?}");
+            assert!(
+                (f64::from(*got) - want).abs() < want * 0.1 + 100.0,
+                "{counts:?}"
+            );
         }
     }
 
     #[test]
     fn update_is_the_papers_rule() {
         let mut l = CompactQ::paper(1);
-        let t = |state, action, reward, next_state| Transition { state, action, reward, next_state, terminal: false };
+        let t = |state, action, reward, next_state| Transition {
+            state,
+            action,
+            reward,
+            next_state,
+            terminal: false,
+        };
         // v(y) = 0: only the reward counts; a punishment at 0 stays 0.
         l.learn(&t(0, 0, 1.0, 1)).unwrap();
         assert_eq!(l.cells[0], 1);

@@ -121,22 +121,31 @@ impl Dev {
             Mcu::Pic => {
                 let hex = root.join("firmware/images/pic16f877/compact-q.hex");
                 let map = root.join("firmware/images/pic16f877/compact-q.map");
-                let bytes = std::fs::read(&hex)
-                    .unwrap_or_else(|e| panic!("{}: {e} (make -C firmware/compact-q pic)", hex.display()));
+                let bytes = std::fs::read(&hex).unwrap_or_else(|e| {
+                    panic!("{}: {e} (make -C firmware/compact-q pic)", hex.display())
+                });
                 let img = parse_hex(&bytes).expect("the PIC image parses");
                 let map_text = std::fs::read_to_string(&map).expect("the PIC map");
                 let mut board = Pic16f877::new();
                 board.load_flash(&img.words).expect("the image fits");
                 board.set_config(img.config.expect("a configuration word"));
-                (Chip::Pic(Box::new(board)), data_and_program_symbols(&map_text))
+                (
+                    Chip::Pic(Box::new(board)),
+                    data_and_program_symbols(&map_text),
+                )
             }
             Mcu::Avr => {
                 let path = root.join("firmware/images/atmega328p/compact-q.elf");
-                let image = Image::load(&path, MemoryLimits::ATMEGA328P)
-                    .unwrap_or_else(|e| panic!("{}: {e} (make -C firmware/compact-q avr)", path.display()));
+                let image = Image::load(&path, MemoryLimits::ATMEGA328P).unwrap_or_else(|e| {
+                    panic!("{}: {e} (make -C firmware/compact-q avr)", path.display())
+                });
                 let mut board = Atmega328p::new();
                 board.load_flash(&image.flash).expect("the image fits");
-                let symbols = image.symbols.iter().map(|s| (s.name.clone(), s.address)).collect();
+                let symbols = image
+                    .symbols
+                    .iter()
+                    .map(|s| (s.name.clone(), s.address))
+                    .collect();
                 (Chip::Avr(Box::new(board)), symbols)
             }
         };
@@ -156,7 +165,9 @@ impl Dev {
     /// A board after reset with its boot Identity taken (and returned).
     pub fn booted(mcu: Mcu) -> (Self, Envelope) {
         let mut dev = Self::new(mcu);
-        let id = dev.wait_frame(mcu.cycle_hz()).expect("an Identity after reset");
+        let id = dev
+            .wait_frame(mcu.cycle_hz())
+            .expect("an Identity after reset");
         (dev, id.msg.expect("a decodable Identity"))
     }
 
@@ -239,8 +250,12 @@ impl Dev {
     /// anything else.
     pub fn motor_action(&self) -> Option<u8> {
         let level = |bit: u8| match &self.chip {
-            Chip::Pic(b) => b.pin_level(tether_emulator::pic14::Port::B, bit).expect("RB pin"),
-            Chip::Avr(b) => b.pin_level(tether_emulator::avr::peripherals::gpio::Port::B, bit).expect("PB pin"),
+            Chip::Pic(b) => b
+                .pin_level(tether_emulator::pic14::Port::B, bit)
+                .expect("RB pin"),
+            Chip::Avr(b) => b
+                .pin_level(tether_emulator::avr::peripherals::gpio::Port::B, bit)
+                .expect("PB pin"),
         };
         match [0, 1, 2, 3].map(level) {
             [true, false, true, false] => Some(0),
@@ -263,11 +278,21 @@ impl Dev {
         match &mut self.chip {
             Chip::Pic(b) => {
                 let stop = b.run_until(until).expect("the PIC runs");
-                assert_eq!(stop, tether_emulator::pic14::RunStop::CycleLimit, "stopped at {}", b.cycles());
+                assert_eq!(
+                    stop,
+                    tether_emulator::pic14::RunStop::CycleLimit,
+                    "stopped at {}",
+                    b.cycles()
+                );
             }
             Chip::Avr(b) => {
                 let stop = b.run_until(until).expect("the AVR runs");
-                assert_eq!(stop, tether_emulator::avr::RunStop::CycleLimit, "stopped at {}", b.cycles());
+                assert_eq!(
+                    stop,
+                    tether_emulator::avr::RunStop::CycleLimit,
+                    "stopped at {}",
+                    b.cycles()
+                );
             }
         }
         self.collect();
@@ -279,14 +304,21 @@ impl Dev {
             Chip::Pic(b) => {
                 self.max_hw_stack = self.max_hw_stack.max(b.stack_report().peak_depth);
                 let out = b.uart_output().collect();
-                let marks = b.pin_changes().filter(|c| c.port == tether_emulator::pic14::Port::B && c.bit == MARKER_BIT).map(|c| c.cycle).collect();
+                let marks = b
+                    .pin_changes()
+                    .filter(|c| c.port == tether_emulator::pic14::Port::B && c.bit == MARKER_BIT)
+                    .map(|c| c.cycle)
+                    .collect();
                 (out, marks)
             }
             Chip::Avr(b) => {
                 let out = b.uart_output().collect();
                 let marks = b
                     .pin_changes()
-                    .filter(|c| c.port == tether_emulator::avr::peripherals::gpio::Port::B && c.bit == MARKER_BIT)
+                    .filter(|c| {
+                        c.port == tether_emulator::avr::peripherals::gpio::Port::B
+                            && c.bit == MARKER_BIT
+                    })
                     .map(|c| c.cycle)
                     .collect();
                 (out, marks)
@@ -299,7 +331,11 @@ impl Dev {
             self.partial.push(byte);
             if let Some(result) = self.decoder.push_envelope(byte) {
                 let bytes = std::mem::take(&mut self.partial);
-                self.inbox.push_back(Received { cycle, msg: result, bytes });
+                self.inbox.push_back(Received {
+                    cycle,
+                    msg: result,
+                    bytes,
+                });
             } else if byte == 0 {
                 self.partial.clear();
             }
@@ -341,13 +377,26 @@ impl Dev {
     /// Sends `body` with `seq` and returns the reply's body, checking its seq and that it
     /// re-encodes to the very bytes received (the device's frames are bit-compatible).
     pub fn request(&mut self, seq: u8, body: Body) -> Body {
-        self.send(&Envelope { seq, body: body.clone() });
+        self.send(&Envelope {
+            seq,
+            body: body.clone(),
+        });
         // PolicySave writes ~58 EEPROM bytes: allow a second.
-        let got = self.wait_frame(self.mcu.cycle_hz()).unwrap_or_else(|| panic!("no reply to {body:?}"));
-        let env = got.msg.clone().unwrap_or_else(|e| panic!("reply to {body:?} undecodable: {e}"));
+        let got = self
+            .wait_frame(self.mcu.cycle_hz())
+            .unwrap_or_else(|| panic!("no reply to {body:?}"));
+        let env = got
+            .msg
+            .clone()
+            .unwrap_or_else(|e| panic!("reply to {body:?} undecodable: {e}"));
         let mut wire = [0u8; MAX_FRAME];
         let n = encode(&env, &mut wire).expect("a reply re-encodes");
-        assert_eq!(&wire[..n], &got.bytes[..], "the device's frame for {:?} is the host's encoding", env.body);
+        assert_eq!(
+            &wire[..n],
+            &got.bytes[..],
+            "the device's frame for {:?} is the host's encoding",
+            env.body
+        );
         assert_eq!(env.seq, seq, "seq of the reply to {body:?}: {:?}", env.body);
         env.body
     }
@@ -360,26 +409,59 @@ impl Dev {
         for _ in 0..samples {
             match &mut self.chip {
                 Chip::Pic(b) => {
-                    let entry = self.symbols.iter().find(|(n, _)| n == "_cq_step").map(|(_, a)| *a).expect("_cq_step in the map");
-                    let stop = b.run_until_pc(entry as u16, limit(b.cycles(), 1_000_000)).expect("runs");
-                    assert_eq!(stop, tether_emulator::pic14::RunStop::PcReached, "cq_step within a second");
+                    let entry = self
+                        .symbols
+                        .iter()
+                        .find(|(n, _)| n == "_cq_step")
+                        .map(|(_, a)| *a)
+                        .expect("_cq_step in the map");
+                    let stop = b
+                        .run_until_pc(entry as u16, limit(b.cycles(), 1_000_000))
+                        .expect("runs");
+                    assert_eq!(
+                        stop,
+                        tether_emulator::pic14::RunStop::PcReached,
+                        "cq_step within a second"
+                    );
                     let start = b.cycles();
                     let ret = b.cpu().stack().last().expect("a return address");
                     let stop = b.run_until_pc(ret, limit(start, 1_000_000)).expect("runs");
-                    assert_eq!(stop, tether_emulator::pic14::RunStop::PcReached, "cq_step returns");
+                    assert_eq!(
+                        stop,
+                        tether_emulator::pic14::RunStop::PcReached,
+                        "cq_step returns"
+                    );
                     out.push(b.cycles() - start);
                 }
                 Chip::Avr(b) => {
-                    let entry = self.symbols.iter().find(|(n, _)| n == "cq_step").map(|(_, a)| *a).expect("cq_step in the ELF");
-                    let stop = b.run_until_pc(entry, limit(b.cycles(), 16_000_000)).expect("runs");
-                    assert_eq!(stop, tether_emulator::avr::RunStop::PcReached, "cq_step within a second");
+                    let entry = self
+                        .symbols
+                        .iter()
+                        .find(|(n, _)| n == "cq_step")
+                        .map(|(_, a)| *a)
+                        .expect("cq_step in the ELF");
+                    let stop = b
+                        .run_until_pc(entry, limit(b.cycles(), 16_000_000))
+                        .expect("runs");
+                    assert_eq!(
+                        stop,
+                        tether_emulator::avr::RunStop::PcReached,
+                        "cq_step within a second"
+                    );
                     let start = b.cycles();
                     // CALL pushed the return word address big-endian above SP.
                     let sp = usize::from(b.cpu().sp);
                     let sram = b.sram();
-                    let ret_word = (u32::from(sram[sp + 1 - 0x100]) << 8) | u32::from(sram[sp + 2 - 0x100]);
-                    let stop = b.run_until_pc(ret_word * 2, limit(start, 16_000_000)).expect("runs");
-                    assert_eq!(stop, tether_emulator::avr::RunStop::PcReached, "cq_step returns");
+                    let ret_word =
+                        (u32::from(sram[sp + 1 - 0x100]) << 8) | u32::from(sram[sp + 2 - 0x100]);
+                    let stop = b
+                        .run_until_pc(ret_word * 2, limit(start, 16_000_000))
+                        .expect("runs");
+                    assert_eq!(
+                        stop,
+                        tether_emulator::avr::RunStop::PcReached,
+                        "cq_step returns"
+                    );
                     out.push(b.cycles() - start);
                 }
             }
@@ -404,7 +486,9 @@ impl Dev {
         self.decoder = HostDecoder::new();
         self.partial.clear();
         self.inbox.clear();
-        let id = self.wait_frame(self.mcu.cycle_hz()).expect("an Identity after the power cycle");
+        let id = self
+            .wait_frame(self.mcu.cycle_hz())
+            .expect("an Identity after the power cycle");
         id.msg.expect("a decodable Identity")
     }
 
@@ -424,7 +508,11 @@ impl Dev {
         let mut cells = Vec::new();
         for offset in [0u16, 32] {
             match self.request(seq, Body::QTableRead { offset, len: 32 }) {
-                Body::QTableChunk { offset: o, total, values } => {
+                Body::QTableChunk {
+                    offset: o,
+                    total,
+                    values,
+                } => {
                     assert_eq!((o, total), (offset, 45));
                     cells.extend_from_slice(&values);
                 }
@@ -442,7 +530,9 @@ fn data_and_program_symbols(text: &str) -> Vec<(String, u32)> {
     for line in text.lines() {
         let mut parts = line.split_whitespace();
         if let (Some(name), Some(addr), Some("data")) = (parts.next(), parts.next(), parts.next())
-            && let Some(v) = addr.strip_prefix("0x").and_then(|h| u32::from_str_radix(h, 16).ok())
+            && let Some(v) = addr
+                .strip_prefix("0x")
+                .and_then(|h| u32::from_str_radix(h, 16).ok())
         {
             out.push((name.to_string(), v));
         }
