@@ -2,15 +2,15 @@
 #include "cq_learn.h"
 
 uint8_t cq_q[CQ_CELLS];
-uint8_t cq_q_init, cq_q_max, cq_theta_q, cq_v_high, cq_gamma_high, cq_v_low, cq_gamma_low;
+uint8_t cq_par[CQ_PARAMS];
 uint8_t cq_rand_lo = (uint8_t)CQ_RAND_ZERO_SEED;
 uint8_t cq_rand_hi = (uint8_t)(CQ_RAND_ZERO_SEED >> 8);
 
-void cq_seed(uint32_t seed)
+void cq_seed(uint16_t folded)
 {
-    cq_rand_lo = (uint8_t)((uint8_t)seed ^ (uint8_t)(seed >> 16));
-    cq_rand_hi = (uint8_t)((uint8_t)(seed >> 8) ^ (uint8_t)(seed >> 24));
-    if ((cq_rand_lo | cq_rand_hi) == 0u) {
+    cq_rand_lo = (uint8_t)folded;
+    cq_rand_hi = (uint8_t)(folded >> 8);
+    if (folded == 0u) {
         cq_rand_lo = (uint8_t)CQ_RAND_ZERO_SEED;
         cq_rand_hi = (uint8_t)(CQ_RAND_ZERO_SEED >> 8);
     }

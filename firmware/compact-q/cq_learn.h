@@ -39,15 +39,25 @@
 
 /** The Q-table. */
 extern uint8_t cq_q[CQ_CELLS];
-/** Learner parameters (LearnParams, protocol/src/message.rs). */
-extern uint8_t cq_q_init, cq_q_max, cq_theta_q, cq_v_high, cq_gamma_high,
-    cq_v_low, cq_gamma_low;
+/** Learner parameters, in LearnParams' order (protocol/src/message.rs) and
+ *  the EEPROM's (cq_eeprom.h): one array, so that saving and loading them is
+ *  a loop. */
+#define CQ_PARAMS 7u
+extern uint8_t cq_par[CQ_PARAMS];
+#define cq_q_init (cq_par[0])
+#define cq_q_max (cq_par[1])
+#define cq_theta_q (cq_par[2])
+#define cq_v_high (cq_par[3])
+#define cq_gamma_high (cq_par[4])
+#define cq_v_low (cq_par[5])
+#define cq_gamma_low (cq_par[6])
 /** xorshift16 state x = hi:lo (never 0). */
 extern uint8_t cq_rand_lo, cq_rand_hi;
 
-/** Sets the PRNG state from a 32-bit seed: (seed ^ (seed >> 16)) & 0xFFFF,
- *  or CQ_RAND_ZERO_SEED if that is 0. */
-void cq_seed(uint32_t seed);
+/** Sets the PRNG state from a 32-bit seed folded by the caller to 16 bits,
+ *  (seed ^ (seed >> 16)) & 0xFFFF (no 32-bit argument: it would cost the PIC
+ *  temporaries), or CQ_RAND_ZERO_SEED if that is 0. */
+void cq_seed(uint16_t folded);
 /** One xorshift16 step: x ^= x << 7; x ^= x >> 9; x ^= x << 8 (16-bit
  *  arithmetic); returns the new state. */
 uint16_t cq_rand(void);

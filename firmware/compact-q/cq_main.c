@@ -232,12 +232,14 @@ static uint8_t sense(void)
 /* Adds the step's reward to the minute; a whole minute goes to EEPROM. */
 static void count_reward(void)
 {
+    /* minute_ms + period_ms >= 60000, written so that it cannot overflow 16 bits. */
+    uint16_t room = (uint16_t)(MINUTE_MS - cq_period_ms);
     minute_sum += step_reward;
-    minute_ms += cq_period_ms;
-    if (minute_ms < MINUTE_MS) {
+    if (minute_ms < room) {
+        minute_ms += cq_period_ms;
         return;
     }
-    minute_ms -= MINUTE_MS;
+    minute_ms -= room;
     if (cq_minutes < CQ_EE_MINUTES) {
         uint8_t at = (uint8_t)(CQ_EE_SUMS + cq_minutes + cq_minutes);
         ee_queue(at, (uint8_t)minute_sum);
@@ -285,6 +287,7 @@ static void restart_cycle(uint8_t mode)
 static void learn_start(uint8_t seq)
 {
     uint8_t start = cq_rd_pos;
+    uint8_t i;
     uint8_t states = cq_get_u8();
     uint8_t actions = cq_get_u8();
     uint8_t q_init = cq_get_u8();
@@ -302,16 +305,11 @@ static void learn_start(uint8_t seq)
         reply_error(seq, E_OUT_OF_RANGE);
         return;
     }
-    cq_rd_pos = (uint8_t)(start + 2u);
-    cq_q_init = cq_get_u8();
-    cq_q_max = cq_get_u8();
-    cq_theta_q = cq_get_u8();
-    cq_v_high = cq_get_u8();
-    cq_gamma_high = cq_get_u8();
-    cq_v_low = cq_get_u8();
-    cq_gamma_low = cq_get_u8();
+    for (i = 0; i < CQ_PARAMS; i++) {
+        cq_par[i] = cq_buf[(uint8_t)(start + 2u + i)];
+    }
     cq_period_ms = period;
-    cq_seed(cq_v32);
+    cq_seed((uint16_t)((uint16_t)cq_v32 ^ (uint16_t)(cq_v32 >> 16)));
     cq_table_init();
     cq_minutes = 0u;
     hal_ee_write(CQ_EE_MINUTES_ADDR, 0u);
@@ -325,13 +323,9 @@ static void policy_save(uint8_t seq)
 {
     uint8_t i;
     hal_ee_write(CQ_EE_MAGIC_ADDR, 0xFFu);
-    hal_ee_write(CQ_EE_PARAMS, cq_q_init);
-    hal_ee_write(CQ_EE_PARAMS + 1u, cq_q_max);
-    hal_ee_write(CQ_EE_PARAMS + 2u, cq_theta_q);
-    hal_ee_write(CQ_EE_PARAMS + 3u, cq_v_high);
-    hal_ee_write(CQ_EE_PARAMS + 4u, cq_gamma_high);
-    hal_ee_write(CQ_EE_PARAMS + 5u, cq_v_low);
-    hal_ee_write(CQ_EE_PARAMS + 6u, cq_gamma_low);
+    for (i = 0; i < CQ_PARAMS; i++) {
+        hal_ee_write((uint8_t)(CQ_EE_PARAMS + i), cq_par[i]);
+    }
     hal_ee_write(CQ_EE_PERIOD, (uint8_t)cq_period_ms);
     hal_ee_write(CQ_EE_PERIOD + 1u, (uint8_t)(cq_period_ms >> 8));
     hal_ee_write(CQ_EE_RAND, cq_rand_lo);
@@ -362,13 +356,9 @@ static void policy_load(uint8_t seq)
         return;
     }
     cq_period_ms = period;
-    cq_q_init = hal_ee_read(CQ_EE_PARAMS);
-    cq_q_max = hal_ee_read(CQ_EE_PARAMS + 1u);
-    cq_theta_q = hal_ee_read(CQ_EE_PARAMS + 2u);
-    cq_v_high = hal_ee_read(CQ_EE_PARAMS + 3u);
-    cq_gamma_high = hal_ee_read(CQ_EE_PARAMS + 4u);
-    cq_v_low = hal_ee_read(CQ_EE_PARAMS + 5u);
-    cq_gamma_low = hal_ee_read(CQ_EE_PARAMS + 6u);
+    for (i = 0; i < CQ_PARAMS; i++) {
+        cq_par[i] = hal_ee_read((uint8_t)(CQ_EE_PARAMS + i));
+    }
     cq_rand_lo = hal_ee_read(CQ_EE_RAND);
     cq_rand_hi = hal_ee_read(CQ_EE_RAND + 1u);
     if ((cq_rand_lo | cq_rand_hi) == 0u) {
