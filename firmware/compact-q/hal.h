@@ -17,6 +17,8 @@
 #include "pins_pic16f877.h"
 #elif defined(__AVR__)
 #include "pins_atmega328p.h"
+#elif defined(CQ_HOST)
+/* Host tests of the board-free parts (test/host_wire.c): no pin map. */
 #else
 #error "compact-q builds for the PIC16F877 (sdcc -mpic14) or the ATmega328P (avr-gcc)"
 #endif
