@@ -112,15 +112,8 @@ fn twin_run(mcu: Mcu, period_ms: u16, steps: usize, seed: u32) {
     dev.keep_marks = true;
     let mut params = paper_params(seed);
     params.period_ms = period_ms;
-    let config = CompactQConfig {
-        q_init: params.q_init,
-        q_max: params.q_max,
-        theta_q: params.theta_q,
-        v_high: params.v_high,
-        gamma_high: params.gamma_high,
-        v_low: params.v_low,
-        gamma_low: params.gamma_low,
-    };
+    let config = CompactQConfig::from_learn_params(&params);
+    assert_eq!(config.learn_params(15, 3, period_ms, seed), params);
     assert_eq!(config, CompactQConfig::default(), "the paper's parameters");
     let mut twin = CompactQ::new(15, 3, config, seed).expect("the paper's shape");
     assert_eq!(dev.request(1, Body::LearnStart { params }), Body::Ack);

@@ -20,6 +20,7 @@
 
 use super::{LearnError, Learner, QTable, Transition, check_bounds};
 use serde::{Deserialize, Serialize};
+use tether_protocol::LearnParams;
 
 /// The PRNG state a seed that folds to 0 gives (0 is xorshift's fixed point).
 pub const ZERO_SEED_STATE: u16 = 0xACE1;
@@ -87,6 +88,39 @@ impl Default for CompactQConfig {
             gamma_high: 2,
             v_low: 32,
             gamma_low: 1,
+        }
+    }
+}
+
+impl CompactQConfig {
+    /// The parameters of a device's `LearnStart` (its shape, period and seed are the caller's).
+    pub fn from_learn_params(p: &LearnParams) -> Self {
+        Self {
+            q_init: p.q_init,
+            q_max: p.q_max,
+            theta_q: p.theta_q,
+            v_high: p.v_high,
+            gamma_high: p.gamma_high,
+            v_low: p.v_low,
+            gamma_low: p.gamma_low,
+        }
+    }
+
+    /// The `LearnStart` parameters that make the `compact-q` firmware learn as this config does:
+    /// `states` x `actions` (15 x 3 on Alice), one cycle every `period_ms`, PRNG seeded from `seed`.
+    pub fn learn_params(&self, states: u8, actions: u8, period_ms: u16, seed: u32) -> LearnParams {
+        LearnParams {
+            states,
+            actions,
+            q_init: self.q_init,
+            q_max: self.q_max,
+            theta_q: self.theta_q,
+            v_high: self.v_high,
+            gamma_high: self.gamma_high,
+            v_low: self.v_low,
+            gamma_low: self.gamma_low,
+            period_ms,
+            seed,
         }
     }
 }
