@@ -29,6 +29,8 @@ ABS_IMAGES = $(abspath $(IMAGES))
 COMMON = cq_main.c cq_learn.c cq_wire.c
 HDR = $(wildcard *.h) ../pic14/pic16f877.h
 PIC_SRC = $(COMMON) hal_pic16f877.c
+# sdcc shares temporaries only within a module: the PIC build is one (cq_pic16f877.c includes the rest).
+PIC_UNIT = cq_pic16f877.c
 AVR_SRC = $(COMMON) hal_atmega328p.c
 
 SDCC_FLAGS = -mpic14 -p16f877 --std-c99 --no-warn-non-free
@@ -43,12 +45,11 @@ images: pic avr
 
 # sdcc compiles each source to an object in the build folder (gpasm -c, which sdcc runs, deletes a
 # .hex / .cod beside the object it writes: the image is linked afterwards, then copied).
-pic: $(PIC_SRC) $(HDR) Makefile
+pic: $(PIC_UNIT) $(PIC_SRC) $(HDR) Makefile
 	mkdir -p $(ABS_BUILD)/pic $(ABS_IMAGES)/pic16f877
-	for f in $(PIC_SRC); do \
-	  $(SDCC) $(SDCC_FLAGS) -I../pic14 -c $$f -o $(ABS_BUILD)/pic/$$(basename $$f .c).o || exit 1; done
+	$(SDCC) $(SDCC_FLAGS) -I../pic14 -c $(PIC_UNIT) -o $(ABS_BUILD)/pic/$(basename $(PIC_UNIT)).o
 	cd $(ABS_BUILD)/pic && gplink -q -m -s $(LKR) -o compact-q.hex \
-	  $(foreach f,$(PIC_SRC),$(basename $(f)).o) $(P14LIB)/libsdcc.lib $(P14LIB)/pic16f877.lib
+	  $(basename $(PIC_UNIT)).o $(P14LIB)/libsdcc.lib $(P14LIB)/pic16f877.lib
 	cp $(ABS_BUILD)/pic/compact-q.hex $(ABS_BUILD)/pic/compact-q.cod $(ABS_BUILD)/pic/compact-q.map \
 	  $(ABS_IMAGES)/pic16f877/
 

@@ -67,11 +67,13 @@ uint8_t cq_greedy(uint8_t s)
 {
     uint8_t base = CQ_ROW(s);
     uint8_t best = 0u;
-    uint8_t a;
-    for (a = 1u; a < CQ_ACTIONS; a++) {
-        if (cq_q[base + a] > cq_q[base + best]) {
-            best = a;
-        }
+    uint8_t v = cq_q[base];
+    if (cq_q[base + 1u] > v) {
+        best = 1u;
+        v = cq_q[base + 1u];
+    }
+    if (cq_q[base + 2u] > v) {
+        best = 2u;
     }
     return best;
 }

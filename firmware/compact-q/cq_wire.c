@@ -29,16 +29,22 @@ uint8_t cq_rd_bad;
 static uint8_t rx_pos;   /* decoded bytes of the frame in progress */
 static uint8_t rx_left;  /* data bytes still due in the current COBS block */
 static uint8_t rx_flags;
-static uint16_t rx_crc = CRC_INIT; /* over the decoded bytes; 0 at the end of a good frame */
-static uint16_t crc;     /* the CRC cq_crc_byte works on */
+/* The CRC register over the decoded bytes (0 at the end of a good frame), and the one crc_byte works
+ * on, each as two bytes: 16-bit shifts would cost sdcc's pic14 code temporaries and cycles. */
+static uint8_t rx_crc_lo = (uint8_t)CRC_INIT;
+static uint8_t rx_crc_hi = (uint8_t)(CRC_INIT >> 8);
+static uint8_t crc_lo;
+static uint8_t crc_hi;
 
-/* One byte into `crc` (avr-libc's _crc_ccitt_update). */
+/* One byte into crc_hi:crc_lo (avr-libc's _crc_ccitt_update:
+ * d = b ^ lo; d ^= d << 4; crc = ((d << 8) | hi) ^ (d >> 4) ^ (d << 3), taken byte by byte: the low
+ * byte is hi ^ (d >> 4) ^ (d << 3), the high byte d ^ (d >> 5)). */
 static void crc_byte(uint8_t b)
 {
-    uint8_t d = (uint8_t)(b ^ (uint8_t)crc);
+    uint8_t d = (uint8_t)(b ^ crc_lo);
     d ^= (uint8_t)(d << 4);
-    crc = (uint16_t)((((uint16_t)d << 8) | (uint8_t)(crc >> 8)) ^ (uint8_t)(d >> 4)
-                     ^ ((uint16_t)d << 3));
+    crc_lo = (uint8_t)(crc_hi ^ (uint8_t)(d >> 4) ^ (uint8_t)(d << 3));
+    crc_hi = (uint8_t)(d ^ (uint8_t)(d >> 5));
 }
 
 static void rx_reset(void)
@@ -46,7 +52,8 @@ static void rx_reset(void)
     rx_pos = 0u;
     rx_left = 0u;
     rx_flags = 0u;
-    rx_crc = CRC_INIT;
+    rx_crc_lo = (uint8_t)CRC_INIT;
+    rx_crc_hi = (uint8_t)(CRC_INIT >> 8);
 }
 
 /* Stores a decoded byte; 0 if the buffer is full (the frame is then dropped). */
@@ -59,9 +66,11 @@ static uint8_t rx_store(uint8_t b)
     }
     cq_buf[rx_pos] = b;
     rx_pos++;
-    crc = rx_crc;
+    crc_lo = rx_crc_lo;
+    crc_hi = rx_crc_hi;
     crc_byte(b);
-    rx_crc = crc;
+    rx_crc_lo = crc_lo;
+    rx_crc_hi = crc_hi;
     return 1u;
 }
 
@@ -78,7 +87,7 @@ uint8_t cq_rx_byte(uint8_t b)
         }
         if (rx_left != 0u || rx_pos < 2u) {
             r = CQ_RX_BAD;
-        } else if (rx_crc != 0u) {
+        } else if ((rx_crc_lo | rx_crc_hi) != 0u) {
             r = CQ_RX_CRC;
         }
         cq_rx_len = (uint8_t)(rx_pos - 2u);
@@ -148,12 +157,13 @@ void cq_send(void)
     uint8_t code_at = 0u;
     uint8_t code = 1u;
     uint8_t end;
-    crc = CRC_INIT;
+    crc_lo = (uint8_t)CRC_INIT;
+    crc_hi = (uint8_t)(CRC_INIT >> 8);
     for (i = 1u; i <= cq_tx_len; i++) {
         crc_byte(cq_buf[i]);
     }
-    cq_buf[cq_tx_len + 1u] = (uint8_t)crc;
-    cq_buf[cq_tx_len + 2u] = (uint8_t)(crc >> 8);
+    cq_buf[cq_tx_len + 1u] = crc_lo;
+    cq_buf[cq_tx_len + 2u] = crc_hi;
     end = (uint8_t)(cq_tx_len + 3u);
     for (i = 1u; i < end; i++) {
         if (cq_buf[i] == 0u) {
