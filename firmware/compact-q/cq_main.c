@@ -115,6 +115,48 @@ static uint16_t minute_ms;
 static int16_t minute_sum;
 static uint8_t ticks_seen;
 
+/* The minute record goes to EEPROM in the background (a write takes 4 ms on
+ * the PIC, 3.4 ms on the ATmega: three of them would block the main loop for
+ * 120 received bytes at 115200 baud, more than the receive ring holds). */
+#define EE_QUEUE 4u
+static uint8_t ee_q_addr[EE_QUEUE];
+static uint8_t ee_q_val[EE_QUEUE];
+static uint8_t ee_q_len;
+static uint8_t ee_q_pos;
+
+/* Starts the next queued write if the EEPROM is free. */
+static void ee_service(void)
+{
+    if (ee_q_pos >= ee_q_len || hal_ee_busy()) {
+        return;
+    }
+    hal_ee_write(ee_q_addr[ee_q_pos], ee_q_val[ee_q_pos]);
+    ee_q_pos++;
+    if (ee_q_pos >= ee_q_len) {
+        ee_q_pos = 0u;
+        ee_q_len = 0u;
+    }
+}
+
+/* Writes whatever is queued, waiting: before anything reads or writes the
+ * EEPROM on a request. */
+static void ee_flush(void)
+{
+    while (ee_q_len != 0u) {
+        ee_service();
+    }
+}
+
+static void ee_queue(uint8_t addr, uint8_t v)
+{
+    if (ee_q_len >= EE_QUEUE) {
+        ee_flush();
+    }
+    ee_q_addr[ee_q_len] = addr;
+    ee_q_val[ee_q_len] = v;
+    ee_q_len++;
+}
+
 static void reply_error(uint8_t seq, uint8_t code)
 {
     cq_begin(seq, K_ERROR);
@@ -190,24 +232,26 @@ static uint8_t sense(void)
 /* Adds the step's reward to the minute; a whole minute goes to EEPROM. */
 static void count_reward(void)
 {
+    /* minute_ms + period_ms >= 60000, written so that it cannot overflow 16 bits. */
+    uint16_t room = (uint16_t)(MINUTE_MS - cq_period_ms);
     minute_sum += step_reward;
-    minute_ms += cq_period_ms;
-    if (minute_ms < MINUTE_MS) {
+    if (minute_ms < room) {
+        minute_ms += cq_period_ms;
         return;
     }
-    minute_ms -= MINUTE_MS;
+    minute_ms -= room;
     if (cq_minutes < CQ_EE_MINUTES) {
         uint8_t at = (uint8_t)(CQ_EE_SUMS + cq_minutes + cq_minutes);
-        hal_ee_write(at, (uint8_t)minute_sum);
-        hal_ee_write((uint8_t)(at + 1u), (uint8_t)((uint16_t)minute_sum >> 8));
+        ee_queue(at, (uint8_t)minute_sum);
+        ee_queue((uint8_t)(at + 1u), (uint8_t)((uint16_t)minute_sum >> 8));
         cq_minutes++;
-        hal_ee_write(CQ_EE_MINUTES_ADDR, cq_minutes);
+        ee_queue(CQ_EE_MINUTES_ADDR, cq_minutes);
     }
     minute_sum = 0;
 }
 
 /* One learning cycle. */
-void cq_step(void)
+CQ_NOINLINE void cq_step(void)
 {
     uint8_t y = sense();
     uint8_t a;
@@ -243,6 +287,7 @@ static void restart_cycle(uint8_t mode)
 static void learn_start(uint8_t seq)
 {
     uint8_t start = cq_rd_pos;
+    uint8_t i;
     uint8_t states = cq_get_u8();
     uint8_t actions = cq_get_u8();
     uint8_t q_init = cq_get_u8();
@@ -260,16 +305,11 @@ static void learn_start(uint8_t seq)
         reply_error(seq, E_OUT_OF_RANGE);
         return;
     }
-    cq_rd_pos = (uint8_t)(start + 2u);
-    cq_q_init = cq_get_u8();
-    cq_q_max = cq_get_u8();
-    cq_theta_q = cq_get_u8();
-    cq_v_high = cq_get_u8();
-    cq_gamma_high = cq_get_u8();
-    cq_v_low = cq_get_u8();
-    cq_gamma_low = cq_get_u8();
+    for (i = 0; i < CQ_PARAMS; i++) {
+        cq_par[i] = cq_buf[(uint8_t)(start + 2u + i)];
+    }
     cq_period_ms = period;
-    cq_seed(cq_v32);
+    cq_seed((uint16_t)((uint16_t)cq_v32 ^ (uint16_t)(cq_v32 >> 16)));
     cq_table_init();
     cq_minutes = 0u;
     hal_ee_write(CQ_EE_MINUTES_ADDR, 0u);
@@ -283,13 +323,9 @@ static void policy_save(uint8_t seq)
 {
     uint8_t i;
     hal_ee_write(CQ_EE_MAGIC_ADDR, 0xFFu);
-    hal_ee_write(CQ_EE_PARAMS, cq_q_init);
-    hal_ee_write(CQ_EE_PARAMS + 1u, cq_q_max);
-    hal_ee_write(CQ_EE_PARAMS + 2u, cq_theta_q);
-    hal_ee_write(CQ_EE_PARAMS + 3u, cq_v_high);
-    hal_ee_write(CQ_EE_PARAMS + 4u, cq_gamma_high);
-    hal_ee_write(CQ_EE_PARAMS + 5u, cq_v_low);
-    hal_ee_write(CQ_EE_PARAMS + 6u, cq_gamma_low);
+    for (i = 0; i < CQ_PARAMS; i++) {
+        hal_ee_write((uint8_t)(CQ_EE_PARAMS + i), cq_par[i]);
+    }
     hal_ee_write(CQ_EE_PERIOD, (uint8_t)cq_period_ms);
     hal_ee_write(CQ_EE_PERIOD + 1u, (uint8_t)(cq_period_ms >> 8));
     hal_ee_write(CQ_EE_RAND, cq_rand_lo);
@@ -320,13 +356,9 @@ static void policy_load(uint8_t seq)
         return;
     }
     cq_period_ms = period;
-    cq_q_init = hal_ee_read(CQ_EE_PARAMS);
-    cq_q_max = hal_ee_read(CQ_EE_PARAMS + 1u);
-    cq_theta_q = hal_ee_read(CQ_EE_PARAMS + 2u);
-    cq_v_high = hal_ee_read(CQ_EE_PARAMS + 3u);
-    cq_gamma_high = hal_ee_read(CQ_EE_PARAMS + 4u);
-    cq_v_low = hal_ee_read(CQ_EE_PARAMS + 5u);
-    cq_gamma_low = hal_ee_read(CQ_EE_PARAMS + 6u);
+    for (i = 0; i < CQ_PARAMS; i++) {
+        cq_par[i] = hal_ee_read((uint8_t)(CQ_EE_PARAMS + i));
+    }
     cq_rand_lo = hal_ee_read(CQ_EE_RAND);
     cq_rand_hi = hal_ee_read(CQ_EE_RAND + 1u);
     if ((cq_rand_lo | cq_rand_hi) == 0u) {
@@ -436,6 +468,7 @@ static void request(void)
         reply_error(seq, E_UNKNOWN);
         return;
     }
+    ee_flush();
     if (kind == K_IDENTITY_REQUEST || kind == K_LEARN_STOP || kind == K_POLICY_SAVE
         || kind == K_POLICY_LOAD) {
         if (cq_rd_pos != cq_rx_len) {
@@ -542,6 +575,10 @@ int main(void)
         }
         if (cycle_due()) {
             cq_step();
+        }
+        ee_service();
+        if (ee_q_len == 0u) {
+            hal_idle();
         }
     }
 }

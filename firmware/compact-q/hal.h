@@ -17,8 +17,18 @@
 #include "pins_pic16f877.h"
 #elif defined(__AVR__)
 #include "pins_atmega328p.h"
+#elif defined(CQ_HOST)
+/* Host tests of the board-free parts (test/host_wire.c): no pin map. */
 #else
 #error "compact-q builds for the PIC16F877 (sdcc -mpic14) or the ATmega328P (avr-gcc)"
+#endif
+
+/** Keeps a function out of line (avr-gcc would inline cq_step into main;
+ *  the tests and a logic analyser time it from its entry to its return). */
+#if defined(__GNUC__)
+#define CQ_NOINLINE __attribute__((noinline))
+#else
+#define CQ_NOINLINE
 #endif
 
 /** Timer tick: the learning cycle is counted in these. */
@@ -54,6 +64,12 @@ uint8_t hal_ee_read(uint8_t addr);
 /** Writes EEPROM byte `addr` (waits for the previous write, then starts
  *  this one; skipped when the byte already holds `v`, to spare wear). */
 void hal_ee_write(uint8_t addr, uint8_t v);
+/** Non-zero while an EEPROM write is in progress. */
+uint8_t hal_ee_busy(void);
+/** Waits for the next interrupt when no received byte is waiting (the
+ *  ATmega328P sleeps in idle mode; the PIC16F877 returns at once: TMR1 in
+ *  synchronous mode stops while it sleeps). */
+void hal_idle(void);
 /** Microseconds since reset (wraps after about 71.6 minutes). */
 uint32_t hal_time_us(void);
 

@@ -20,6 +20,7 @@
 
 use super::{LearnError, Learner, QTable, Transition, check_bounds};
 use serde::{Deserialize, Serialize};
+use tether_protocol::LearnParams;
 
 /// The PRNG state a seed that folds to 0 gives (0 is xorshift's fixed point).
 pub const ZERO_SEED_STATE: u16 = 0xACE1;
@@ -79,7 +80,48 @@ pub struct CompactQConfig {
 impl Default for CompactQConfig {
     /// The paper's section 5.
     fn default() -> Self {
-        Self { q_init: 0, q_max: 240, theta_q: 100, v_high: 64, gamma_high: 2, v_low: 32, gamma_low: 1 }
+        Self {
+            q_init: 0,
+            q_max: 240,
+            theta_q: 100,
+            v_high: 64,
+            gamma_high: 2,
+            v_low: 32,
+            gamma_low: 1,
+        }
+    }
+}
+
+impl CompactQConfig {
+    /// The parameters of a device's `LearnStart` (its shape, period and seed are the caller's).
+    pub fn from_learn_params(p: &LearnParams) -> Self {
+        Self {
+            q_init: p.q_init,
+            q_max: p.q_max,
+            theta_q: p.theta_q,
+            v_high: p.v_high,
+            gamma_high: p.gamma_high,
+            v_low: p.v_low,
+            gamma_low: p.gamma_low,
+        }
+    }
+
+    /// The `LearnStart` parameters that make the `compact-q` firmware learn as this config does:
+    /// `states` x `actions` (15 x 3 on Alice), one cycle every `period_ms`, PRNG seeded from `seed`.
+    pub fn learn_params(&self, states: u8, actions: u8, period_ms: u16, seed: u32) -> LearnParams {
+        LearnParams {
+            states,
+            actions,
+            q_init: self.q_init,
+            q_max: self.q_max,
+            theta_q: self.theta_q,
+            v_high: self.v_high,
+            gamma_high: self.gamma_high,
+            v_low: self.v_low,
+            gamma_low: self.gamma_low,
+            period_ms,
+            seed,
+        }
     }
 }
 
@@ -110,9 +152,18 @@ const MAX_ACTIONS: usize = 255;
 impl CompactQ {
     /// A learner for `states` x `actions` with `config`, its PRNG seeded from `seed` as the firmware's
     /// LearnStart does.
-    pub fn new(states: usize, actions: usize, config: CompactQConfig, seed: u32) -> Result<Self, LearnError> {
+    pub fn new(
+        states: usize,
+        actions: usize,
+        config: CompactQConfig,
+        seed: u32,
+    ) -> Result<Self, LearnError> {
         if states == 0 {
-            return Err(LearnError::BadParameter { name: "states", value: 0.0, why: "at least one state" });
+            return Err(LearnError::BadParameter {
+                name: "states",
+                value: 0.0,
+                why: "at least one state",
+            });
         }
         if actions == 0 || actions > MAX_ACTIONS {
             return Err(LearnError::BadParameter {
@@ -169,7 +220,11 @@ impl CompactQ {
         if cells.len() != self.cells.len() {
             return Err(LearnError::BadSave {
                 learner: NAME,
-                reason: format!("{} cells given, the table has {}", cells.len(), self.cells.len()),
+                reason: format!(
+                    "{} cells given, the table has {}",
+                    cells.len(),
+                    self.cells.len()
+                ),
             });
         }
         self.cells.copy_from_slice(cells);
@@ -241,11 +296,18 @@ impl CompactQ {
 
 /// The reward as the algorithm takes it: -1, 0 or +1 exactly.
 fn integer_reward(reward: f64) -> Result<i8, LearnError> {
-    match reward {
-        r if r == 1.0 => Ok(1),
-        r if r == 0.0 => Ok(0),
-        r if r == -1.0 => Ok(-1),
-        r => Err(LearnError::BadParameter { name: "reward", value: r, why: "compact Q-learning takes -1, 0 or +1" }),
+    if reward == 1.0 {
+        Ok(1)
+    } else if reward == 0.0 {
+        Ok(0)
+    } else if reward == -1.0 {
+        Ok(-1)
+    } else {
+        Err(LearnError::BadParameter {
+            name: "reward",
+            value: reward,
+            why: "compact Q-learning takes -1, 0 or +1",
+        })
     }
 }
 
@@ -280,10 +342,16 @@ impl Learner for CompactQ {
             cells: self.cells.clone(),
             rng: self.rng.state(),
         };
-        serde_json::to_value(saved).map_err(|e| LearnError::BadSave { learner: NAME, reason: e.to_string() })
+        serde_json::to_value(saved).map_err(|e| LearnError::BadSave {
+            learner: NAME,
+            reason: e.to_string(),
+        })
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError> {
-        let bad = |reason: String| LearnError::BadSave { learner: NAME, reason };
+        let bad = |reason: String| LearnError::BadSave {
+            learner: NAME,
+            reason,
+        };
         let s: Saved = serde_json::from_value(saved.clone()).map_err(|e| bad(e.to_string()))?;
         if s.learner != NAME {
             return Err(bad(format!("it was saved by {:?}", s.learner)));
@@ -383,14 +451,23 @@ mod tests {
         }
         // Expected 1/33, 10/33, 22/33 of 33,000: 1,000, 10,000, 22,000.
         for (got, want) in counts.iter().zip([1_000.0, 10_000.0, 22_000.0]) {
-            assert!((f64::from(*got) - want).abs() < want * 0.1 + 100.0, "{counts:?}");
+            assert!(
+                (f64::from(*got) - want).abs() < want * 0.1 + 100.0,
+                "{counts:?}"
+            );
         }
     }
 
     #[test]
     fn update_is_the_papers_rule() {
         let mut l = CompactQ::paper(1);
-        let t = |state, action, reward, next_state| Transition { state, action, reward, next_state, terminal: false };
+        let t = |state, action, reward, next_state| Transition {
+            state,
+            action,
+            reward,
+            next_state,
+            terminal: false,
+        };
         // v(y) = 0: only the reward counts; a punishment at 0 stays 0.
         l.learn(&t(0, 0, 1.0, 1)).unwrap();
         assert_eq!(l.cells[0], 1);
