@@ -98,8 +98,9 @@ pub fn run<L: Link>(
     Ok(OnboardOutcome { minutes, table })
 }
 
-/// Read the sums of minutes the host has not seen yet, labelling them with `phase`.
-fn read_new_minutes<L: Link>(
+/// Read the sums of minutes the host has not seen yet (those past `minutes`), labelling them with
+/// `phase`, appending them to `minutes` and showing each to `on_minute`.
+pub fn read_new_minutes<L: Link>(
     session: &mut Session<L>,
     phase: Phase,
     minutes: &mut Vec<Minute>,

@@ -8,16 +8,8 @@
 
 mod cq_dev;
 
-// The learner module, compiled into this test as it is into tether-bridge (it names its interface
-// through `super::`).
-#[allow(dead_code, unused_imports)]
-#[path = "../../bridge/src/learn/compact_q.rs"]
-mod compact_q;
-
-#[allow(unused_imports)]
-use tether_bridge::learn::{LearnError, Learner, QTable, Transition, check_bounds};
-
-use compact_q::{CompactQ, CompactQConfig, alice};
+use tether_bridge::learn::Learner;
+use tether_bridge::learn::compact_q::{CompactQ, CompactQConfig, alice};
 use cq_dev::{Dev, HIT_THRESHOLD, Mcu, OBSTACLE_THRESHOLD, paper_params};
 use tether_protocol::Body;
 

@@ -2,10 +2,10 @@
 //! from anywhere. To change the default, point both constants at another file under `experiments/`.
 
 /// The default experiment's text.
-pub const DEFAULT_EXPERIMENT: &str = include_str!("../../../experiments/frozen-lake-q.toml");
+pub const DEFAULT_EXPERIMENT: &str = include_str!("../../../experiments/alice-compact-q.toml");
 
 /// The name messages give it.
-pub const DEFAULT_ORIGIN: &str = "experiments/frozen-lake-q.toml (embedded default)";
+pub const DEFAULT_ORIGIN: &str = "experiments/alice-compact-q.toml (embedded default)";
 
 /// The default experiment, read and checked.
 pub fn default_experiment() -> Result<super::Experiment, super::ExperimentError> {

@@ -317,6 +317,7 @@ impl DirectRun {
             },
             eval: None,
             target: None,
+            notes: Vec::new(),
         }
     }
 

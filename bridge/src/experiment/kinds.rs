@@ -1,14 +1,12 @@
 //! The extension point for kinds of experiments: [`Run`] is what `tether train` drives, and
 //! [`create`] / [`resume`] pick the runner from the experiment's [`Kind`].
 //!
-//! To add a kind: a variant of [`Kind`] (its name in the file), a runner that implements [`Run`] (the
-//! `on-device` one: `LearnStart` over the session, emulated minutes of learning with `RewardStatsRead`
-//! each minute into the run directory's `minutes.csv` ([`super::minutes::MinuteCurve`] writes its lines
-//! and draws `minutes.png`), `LearnStop`, the test phase, `QTableRead` for
-//! `table.json`), and its arms in [`create`] and [`resume`].
+//! To add a kind: a variant of [`Kind`] (its name in the file), a runner that implements [`Run`] (as
+//! [`DirectRun`] and [`OnDeviceRun`] do), and its arms in [`create`] and [`resume`].
 
 use super::config::{Experiment, Kind};
 use super::direct::DirectRun;
+use super::on_device::OnDeviceRun;
 use super::error::ExperimentError;
 use super::monitor::Monitor;
 use super::summary::Summary;
@@ -56,11 +54,30 @@ impl Run for DirectRun {
     }
 }
 
+impl Run for OnDeviceRun {
+    fn experiment(&self) -> &Experiment {
+        OnDeviceRun::experiment(self)
+    }
+    fn is_complete(&self) -> bool {
+        false
+    }
+    fn learn(&mut self, monitor: &mut dyn Monitor, _pause_after: Option<u64>) -> Result<bool, ExperimentError> {
+        // The learning state lives on the chip: there is no host checkpoint to pause at.
+        OnDeviceRun::learn(self, monitor)
+    }
+    fn summary(&self) -> Summary {
+        OnDeviceRun::summary(self)
+    }
+    fn finish(&mut self, monitor: &mut dyn Monitor) -> Result<Summary, ExperimentError> {
+        OnDeviceRun::finish(self, monitor)
+    }
+}
+
 /// A fresh run of `exp` into `dir`, by the runner of its kind.
 pub fn create(exp: &Experiment, dir: &Path) -> Result<Box<dyn Run>, ExperimentError> {
     match exp.body.kind {
         Kind::Direct => Ok(Box::new(DirectRun::create(exp, dir)?)),
-        Kind::OnDevice => Err(on_device_missing()),
+        Kind::OnDevice => Ok(Box::new(OnDeviceRun::create(exp, dir)?)),
     }
 }
 
@@ -69,15 +86,11 @@ pub fn resume(dir: &Path) -> Result<Box<dyn Run>, ExperimentError> {
     let exp = load::load_file(&dir.join(rundir::CONFIG))?;
     match exp.body.kind {
         Kind::Direct => Ok(Box::new(DirectRun::resume(dir)?)),
-        Kind::OnDevice => Err(on_device_missing()),
-    }
-}
-
-fn on_device_missing() -> ExperimentError {
-    ExperimentError::Unsupported {
-        kind: Kind::OnDevice.as_str(),
-        reason: "this build has no on-device runner; it comes with the on-device learner firmware and \
-                 its supervision over the session (bridge/src/experiment/kinds.rs says what it does)"
-            .into(),
+        Kind::OnDevice => Err(ExperimentError::Unsupported {
+            kind: Kind::OnDevice.as_str(),
+            reason: "an on-device run cannot be resumed: its learning state is on the chip, not in a host \
+                     checkpoint; start it again (the device's PolicySave / PolicyLoad keep a learned table)"
+                .into(),
+        }),
     }
 }

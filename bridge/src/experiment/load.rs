@@ -59,29 +59,38 @@ pub fn load_str(text: &str, origin: &str) -> Result<Experiment, ExperimentError>
     )))
     .map_err(|e| src.toml_error(&e))?;
 
-    let world_entry = registry::world(&world.name).ok_or_else(|| {
-        src.error(
-            world.name_span.clone(),
-            Some("world.name".into()),
-            format!("no world is called `{}`", world.name),
-            &format!("use one of {}", registry::world_names()),
-        )
-    })?;
-    let world_params = world_entry
-        .resolve(world.rest)
-        .map_err(|e| src.toml_error(&e))?;
-    let learner_entry = registry::learner(&learner.name).ok_or_else(|| {
-        src.error(
-            learner.name_span.clone(),
-            Some("learner.name".into()),
-            format!("no learner is called `{}`", learner.name),
-            &format!("use one of {}", registry::learner_names()),
-        )
-    })?;
-    let learner_params = learner_entry
-        .resolve(learner.rest)
-        .map_err(|e| src.toml_error(&e))?;
-
+    let (world_params, learner_params) = if body.kind == Kind::OnDevice {
+        // The world is wired to the board and the learner runs on it: their own registries.
+        let table = |rest: ValueDeserializer<'_>| toml::Table::deserialize(rest).map_err(|e| src.toml_error(&e));
+        let (w, l) = (table(world.rest)?, table(learner.rest)?);
+        super::on_device::resolve_params(&world.name, w, &learner.name, l).map_err(|message| {
+            src.error(world.name_span.clone(), Some("world / learner".into()), message, "see experiments/README.md")
+        })?
+    } else {
+        let world_entry = registry::world(&world.name).ok_or_else(|| {
+            src.error(
+                world.name_span.clone(),
+                Some("world.name".into()),
+                format!("no world is called `{}`", world.name),
+                &format!("use one of {}", registry::world_names()),
+            )
+        })?;
+        let world_params = world_entry
+            .resolve(world.rest)
+            .map_err(|e| src.toml_error(&e))?;
+        let learner_entry = registry::learner(&learner.name).ok_or_else(|| {
+            src.error(
+                learner.name_span.clone(),
+                Some("learner.name".into()),
+                format!("no learner is called `{}`", learner.name),
+                &format!("use one of {}", registry::learner_names()),
+            )
+        })?;
+        let learner_params = learner_entry
+            .resolve(learner.rest)
+            .map_err(|e| src.toml_error(&e))?;
+        (world_params, learner_params)
+    };
     let exp = Experiment {
         body,
         world: Choice {

@@ -67,9 +67,8 @@
 //! # Kinds
 //!
 //! [`Kind`] is the extension point for new ways of running: [`kinds::create`] and [`kinds::resume`]
-//! pick the runner (a [`kinds::Run`]) from it. `direct` runs here ([`direct`]); `on-device` is parsed
-//! and checked (its `[device]`, budget and evaluation in emulated minutes), and its runner joins in
-//! [`kinds`] with the supervising session.
+//! pick the runner (a [`kinds::Run`]) from it: `direct` ([`direct`]) and `on-device` ([`on_device`]:
+//! the MCU's own learner supervised over the protocol, budget and evaluation in emulated minutes).
 
 pub mod checkpoint;
 pub mod config;
@@ -84,6 +83,7 @@ pub mod learners;
 pub mod load;
 pub mod minutes;
 pub mod monitor;
+pub mod on_device;
 pub mod overrides;
 pub mod plot;
 pub mod registry;

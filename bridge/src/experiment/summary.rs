@@ -73,6 +73,9 @@ pub struct Summary {
     pub eval: Option<EvalFigures>,
     /// The target.
     pub target: Option<TargetResult>,
+    /// Lines a runner adds for the reader (the on-device runner's curve against the paper's).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 impl Summary {
@@ -103,35 +106,48 @@ impl Summary {
 
     /// The summary as printed after a run.
     pub fn report(&self) -> String {
-        let mut out = format!(
-            "{}: {} on {} (seed {}), {} episodes, {} steps{}\n",
-            self.name,
-            self.learner,
-            self.world,
-            self.seed,
-            self.episodes,
-            self.steps,
-            if self.complete {
-                ""
-            } else {
-                " (paused: continue with --resume)"
-            }
-        );
-        let t = self.train;
-        out += &format!(
-            "  learning, last {} episodes: mean return {:.3}, success rate {:.3}\n",
-            t.window, t.mean_return, t.success_rate
-        );
-        if let Some(e) = self.eval {
-            out += &format!(
-                "  evaluation, {} {} episodes: success rate {:.3}, mean return {:.3} (sd {:.3}), mean length {:.1}\n",
-                e.episodes,
-                if e.greedy { "greedy" } else { "exploring" },
-                e.success_rate,
-                e.mean_return,
-                e.std_return,
-                e.mean_length
+        let paused = if self.complete { "" } else { " (paused: continue with --resume)" };
+        let mut out;
+        if self.kind == Kind::OnDevice {
+            // On a device the record is a reward sum per emulated minute, not episodes.
+            out = format!(
+                "{}: {} on {} (seed {}), {} minutes of learning ({} learning cycles){paused}\n",
+                self.name, self.learner, self.world, self.seed, self.episodes, self.steps
             );
+            out += &format!(
+                "  learning, last {} minutes: mean reward {:.1} a minute\n",
+                self.train.window, self.train.mean_return
+            );
+            if let Some(e) = self.eval {
+                out += &format!(
+                    "  test phase, {} minutes exploiting the learned table: mean reward {:.1} a minute (sd {:.1})\n",
+                    e.episodes, e.mean_return, e.std_return
+                );
+            }
+        } else {
+            out = format!(
+                "{}: {} on {} (seed {}), {} episodes, {} steps{paused}\n",
+                self.name, self.learner, self.world, self.seed, self.episodes, self.steps
+            );
+            let t = self.train;
+            out += &format!(
+                "  learning, last {} episodes: mean return {:.3}, success rate {:.3}\n",
+                t.window, t.mean_return, t.success_rate
+            );
+            if let Some(e) = self.eval {
+                out += &format!(
+                    "  evaluation, {} {} episodes: success rate {:.3}, mean return {:.3} (sd {:.3}), mean length {:.1}\n",
+                    e.episodes,
+                    if e.greedy { "greedy" } else { "exploring" },
+                    e.success_rate,
+                    e.mean_return,
+                    e.std_return,
+                    e.mean_length
+                );
+            }
+        }
+        for note in &self.notes {
+            out += &format!("  {note}\n");
         }
         if let Some(t) = &self.target {
             let ours = t

@@ -5,6 +5,7 @@
 //! the task's job, not the learner's. Every learner owns its own seeded [`Rng`], and its saved state
 //! includes that generator, so a run resumed from a checkpoint continues exactly as an unbroken one.
 
+pub mod compact_q;
 pub mod crawler;
 pub mod dyna_q;
 pub mod pas;

@@ -288,4 +288,7 @@ impl Link for EmulatedLink {
         let baud = self.rig.uart_baud();
         (baud >= 1.0).then(|| baud.round() as u32)
     }
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(self)
+    }
 }

@@ -56,6 +56,11 @@ pub trait Link: Send {
     fn describe(&self) -> String;
     /// The wire's baud rate where there is one (a pty has none).
     fn baud(&self) -> Option<u32>;
+    /// The link as `Any`, for a runner that knows the concrete link (an emulated board's world); `None`
+    /// for links with nothing to reach inside.
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        None
+    }
 }
 
 impl<L: Link + ?Sized> Link for Box<L> {
@@ -82,6 +87,9 @@ impl<L: Link + ?Sized> Link for Box<L> {
     }
     fn baud(&self) -> Option<u32> {
         (**self).baud()
+    }
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        (**self).as_any_mut()
     }
 }
 
