@@ -15,6 +15,8 @@ use tether_protocol::LearnParams;
 
 /// Cells per `QTableRead` (the protocol's bound).
 const TABLE_CHUNK: u8 = 32;
+/// How long the host waits after a phase's last minute for the device to close it.
+pub const CLOSE_GRACE: Duration = Duration::from_secs(1);
 /// One minute on the link's clock.
 const MINUTE: Duration = Duration::from_secs(60);
 
@@ -83,6 +85,10 @@ pub fn run<L: Link>(
             session.poll(MINUTE)?;
             read_new_minutes(session, phase, &mut minutes, &mut on_minute)?;
         }
+        // A minute closes on the device a moment after the host's clock says so (LearnStart's own time
+        // on the wire): a second's grace, so the phase's last minute is counted in it.
+        session.poll(CLOSE_GRACE)?;
+        read_new_minutes(session, phase, &mut minutes, &mut on_minute)?;
         if phase == Phase::Learn {
             session.learn_stop()?;
             if plan.save_policy {
@@ -90,10 +96,6 @@ pub fn run<L: Link>(
             }
         }
     }
-    // The last minute closes on the device a moment after the host's clock says so: give it a
-    // second, then collect whatever is still unread.
-    session.poll(Duration::from_secs(1))?;
-    read_new_minutes(session, Phase::Test, &mut minutes, &mut on_minute)?;
     let table = read_table(session)?;
     Ok(OnboardOutcome { minutes, table })
 }

@@ -37,6 +37,10 @@ const SHORT: [&str; 6] = [
     "log.checkpoint_every=100",
 ];
 
+/// The direct experiment these tests run (the default, `tether train` with no file, is the on-device
+/// main job: see `the_default_runs_compact_q_on_the_emulated_pic`).
+const LAKE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../experiments/frozen-lake-q.toml");
+
 fn tether(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_tether"))
         .args(args)
@@ -63,7 +67,7 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn train(out: &Path, extra: &[&str]) -> String {
-    let mut args = vec!["train", "-q", "--out", out.to_str().unwrap()];
+    let mut args = vec!["train", LAKE, "-q", "--out", out.to_str().unwrap()];
     args.extend(SHORT);
     args.extend(extra);
     ok(&tether(&args))
@@ -137,7 +141,7 @@ fn a_run_writes_every_file_of_its_directory() {
     assert!(text.contains("evaluation, 200 greedy episodes"), "{text}");
     assert!(text.contains("target eval.success_rate 0.740"), "{text}");
     // A directory that holds a run is not overwritten.
-    let again = tether(&["train", "-q", "--out", dir.to_str().unwrap()]);
+    let again = tether(&["train", LAKE, "-q", "--out", dir.to_str().unwrap()]);
     assert!(!again.status.success());
     assert!(String::from_utf8_lossy(&again.stderr).contains("--resume"));
 }
@@ -208,10 +212,10 @@ fn a_killed_run_resumed_ends_as_an_unbroken_one() {
         "--set",
         "log.checkpoint_every=50",
     ];
-    let mut args = vec!["train", "-q", "--out", whole.to_str().unwrap()];
+    let mut args = vec!["train", LAKE, "-q", "--out", whole.to_str().unwrap()];
     args.extend(long);
     ok(&tether(&args));
-    let mut args = vec!["train", "-q", "--out", killed.to_str().unwrap()];
+    let mut args = vec!["train", LAKE, "-q", "--out", killed.to_str().unwrap()];
     args.extend(long);
     let mut child = Command::new(env!("CARGO_BIN_EXE_tether"))
         .args(&args)
@@ -300,13 +304,16 @@ fn a_malformed_experiment_is_an_error_that_names_the_file_line_and_key() {
             "no run directory for a bad file"
         );
     }
-    let out = tether(&["train", "-q", "--set", "alpah=0.2"]);
+    let out = tether(&["train", LAKE, "-q", "--set", "alpah=0.2"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("alpah"));
 }
 
 #[test]
 fn plan_prints_the_resolved_default_and_list_the_registry() {
-    let plan = ok(&tether(&["train", "--plan"]));
+    let default = ok(&tether(&["train", "--plan"]));
+    assert!(default.contains("name = \"alice-compact-q\""), "{default}");
+    assert!(default.contains("kind = \"on-device\""), "{default}");
+    let plan = ok(&tether(&["train", LAKE, "--plan"]));
     assert!(plan.contains("name = \"frozen-lake-q\""), "{plan}");
     assert!(
         plan.contains("# plan: q-learning (direct) learns on frozen-lake for 10000 episodes (the first reached), then 1000 episodes"),
@@ -319,14 +326,15 @@ fn plan_prints_the_resolved_default_and_list_the_registry() {
     );
 }
 
-/// The default experiment, as `tether train` runs it: Q-learning reaches the goal of the slippery lake
-/// about as often as the best stationary policy (0.740); a random policy does 1.5 % of the time. Seed 1
-/// gives 0.760 over the 1000 greedy evaluation episodes.
+/// experiments/frozen-lake-q.toml: Q-learning reaches the goal of the slippery lake about as often as the
+/// best stationary policy (0.740); a random policy does 1.5 % of the time. Seed 1 gives 0.760 over the
+/// 1000 greedy evaluation episodes.
 #[test]
-fn the_default_experiment_learns_the_slippery_lake_near_the_optimum() {
+fn q_learning_learns_the_slippery_lake_near_the_optimum() {
     let dir = scratch("default").join("run");
     let text = ok(&tether(&[
         "train",
+        LAKE,
         "-q",
         "--out",
         dir.to_str().unwrap(),
@@ -342,7 +350,7 @@ fn the_default_experiment_learns_the_slippery_lake_near_the_optimum() {
 #[test]
 fn plots_are_drawn_without_a_font_too() {
     let dir = scratch("nofont").join("run");
-    let mut args = vec!["train", "-q", "--out", dir.to_str().unwrap()];
+    let mut args = vec!["train", LAKE, "-q", "--out", dir.to_str().unwrap()];
     args.extend(SHORT);
     let out = Command::new(env!("CARGO_BIN_EXE_tether"))
         .args(&args)
@@ -379,4 +387,40 @@ fn a_damaged_run_directory_is_refused_with_what_to_do() {
     )
     .into_owned();
     assert!(err.contains("checkpoint.json is damaged"), "{err}");
+}
+
+/// The main job, `tether train` with no file, shortened: compact-q learning on the emulated PIC16F877 in
+/// the X-maze, supervised over the protocol; the run directory holds the device's per-minute record,
+/// its table and the firmware that ran.
+#[test]
+fn the_default_runs_compact_q_on_the_emulated_pic() {
+    let dir = scratch("main-job").join("run");
+    let text = ok(&tether(&[
+        "train",
+        "-q",
+        "--out",
+        dir.to_str().unwrap(),
+        "--set",
+        "budget.minutes=4",
+        "--set",
+        "eval.minutes=2",
+    ]));
+    assert!(text.contains("alice-compact-q: compact-q on alice-x-maze (seed 1), 4 minutes of learning"), "{text}");
+    for file in ["config.toml", "minutes.csv", "minutes.png", "table.json", "table.png", "summary.json", "firmware.hex"] {
+        assert!(dir.join(file).is_file(), "{file} missing\n{text}");
+    }
+    let minutes = std::fs::read_to_string(dir.join("minutes.csv")).unwrap();
+    let lines: Vec<&str> = minutes.lines().collect();
+    assert_eq!(lines.len(), 1 + 6, "{minutes}");
+    assert!(lines[1].starts_with("1,") && lines[1].ends_with(",learn") && lines[6].ends_with(",test"), "{minutes}");
+    let s = summary(&dir);
+    assert_eq!(s["kind"], "on-device");
+    assert_eq!(s["episodes"], 4);
+    let table: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("table.json")).unwrap()).unwrap();
+    assert_eq!(table["device_cells"].as_array().unwrap().len(), 45);
+    // The robot learned something a random walk (about -10 a minute here) does not earn.
+    assert!(s["train"]["mean_return"].as_f64().unwrap() > 50.0, "{text}");
+    // Not resumable: the learning state is on the chip.
+    let again = tether(&["train", "-q", "--resume", dir.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&again.stderr).contains("cannot be resumed"));
 }

@@ -23,7 +23,7 @@ use super::{Budget, plot};
 use crate::learn::QTable;
 use crate::learn::compact_q::CompactQConfig;
 use crate::link::{EmulatedLink, Link, LinkProfile, TtyLink};
-use crate::onboard::{self, Minute, Phase};
+use crate::onboard::{self, CLOSE_GRACE, Minute, Phase};
 use crate::session::{Session, SessionConfig};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -228,6 +228,10 @@ impl OnDeviceRun {
             self.session.poll(MINUTE).map_err(device_err)?;
             self.read_minutes(phase, monitor)?;
         }
+        // A minute closes on the device a moment after the host's clock says so (the LearnStart's own
+        // time on the wire): wait a second for the last one, so it is counted in its own phase.
+        self.session.poll(CLOSE_GRACE).map_err(device_err)?;
+        self.read_minutes(phase, monitor)?;
         monitor.finish(&self.progress(phase));
         Ok(())
     }
@@ -266,9 +270,6 @@ impl OnDeviceRun {
         self.session.policy_save().map_err(device_err)?;
         put_robot_at_start(self.session.link_mut());
         self.phase(Phase::Test, self.test_minutes(), monitor)?;
-        // The last minute closes on the device just after the host's clock says so.
-        self.session.poll(Duration::from_secs(1)).map_err(device_err)?;
-        self.read_minutes(Phase::Test, monitor)?;
         let table = onboard::read_table(&mut self.session).map_err(device_err)?;
         let q = QTable {
             states: usize::from(STATES),
