@@ -42,6 +42,8 @@ pub fn evaluate(
                 learner.select(state)?
             };
             let step = env.step(action)?;
+            // No learning here, but learners whose state is a history (PAS) follow the step.
+            learner.advance(state, action)?;
             length += 1;
             ret += step.reward;
             state = discrete(env, &step.observation)?;
@@ -49,6 +51,7 @@ pub fn evaluate(
                 break step.terminated && step.reward > 0.0;
             }
         };
+        learner.end_episode()?;
         if let Some(log) = log.as_deref_mut() {
             log.line(format_args!(
                 "{episode},{length},{ret},{}",

@@ -2,11 +2,23 @@
 
 use super::registry::{WorldEntry, WorldSpec};
 use serde::{Deserialize, Serialize};
+use tether_emulator::world::alice::{AliceEnv, MazeKind, compact_q_state};
+use tether_emulator::world::copy_task::CopyTask;
+use tether_emulator::world::crawler::{Conditions, CrawlerEnv};
 use tether_emulator::world::frozen_lake::FrozenLake;
-use tether_emulator::world::{Env, EnvError};
+use tether_emulator::world::holland_maze::{HollandMaze, MazeConfig};
+use tether_emulator::world::taxi::Taxi;
+use tether_emulator::world::{Env, EnvError, Observation, Step};
 
 /// Every world a file can name, in the order `tether train --list` shows them.
-pub static WORLDS: &[WorldEntry] = &[WorldEntry::of::<FrozenLakeSpec>()];
+pub static WORLDS: &[WorldEntry] = &[
+    WorldEntry::of::<FrozenLakeSpec>(),
+    WorldEntry::of::<TaxiSpec>(),
+    WorldEntry::of::<CopySpec>(),
+    WorldEntry::of::<MazeConfig>(),
+    WorldEntry::of::<AliceSpec>(),
+    WorldEntry::of::<CrawlerSpec>(),
+];
 
 /// `frozen-lake`: Gymnasium's FrozenLake-v1 on the 4x4 map, 100-step limit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -28,5 +40,167 @@ impl WorldSpec for FrozenLakeSpec {
         "Gymnasium FrozenLake-v1 4x4 (16 states, 4 actions); slippery = true | false";
     fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
         Ok(Box::new(FrozenLake::new(self.slippery, seed)))
+    }
+}
+
+/// `taxi`: Gymnasium's Taxi-v3 (500 states, 6 actions, 200-step limit); no parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaxiSpec {}
+
+impl WorldSpec for TaxiSpec {
+    const NAME: &'static str = "taxi";
+    const ABOUT: &'static str = "Gymnasium Taxi-v3 (500 states, 6 actions, 200-step limit)";
+    fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
+        Ok(Box::new(Taxi::new(seed)))
+    }
+}
+
+/// `copy`: the algorithmic Copy task (gym's Copy-v0, its length curriculum); no parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CopySpec {}
+
+impl WorldSpec for CopySpec {
+    const NAME: &'static str = "copy";
+    const ABOUT: &'static str = "gym Copy-v0: copy a tape of symbols, tapes grow as it succeeds (20 actions)";
+    fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
+        Ok(Box::new(CopyTask::new(seed)))
+    }
+}
+
+impl WorldSpec for MazeConfig {
+    const NAME: &'static str = "holland-maze";
+    const ABOUT: &'static str =
+        "Holland & Snaith's maze 1: 8 percepts, 4 sustained actions (positive_reward, negative_reward, step_cap...)";
+    fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
+        Ok(Box::new(HollandMaze::new(*self, seed)?))
+    }
+}
+
+/// `qbert-crawler`: the crawler's conditions, and how many actions make an episode (the task goes on
+/// forever; the paper's run is 400 random actions, then the learned policy).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CrawlerSpec {
+    /// Surface, slope, feet, sled.
+    #[serde(flatten)]
+    pub conditions: Conditions,
+    /// Actions per episode (83 a minute on the robot: 100 is about 72 s).
+    #[serde(default = "crawler_episode")]
+    pub actions_per_episode: u64,
+}
+
+fn crawler_episode() -> u64 {
+    100
+}
+
+impl WorldSpec for CrawlerSpec {
+    const NAME: &'static str = "qbert-crawler";
+    const ABOUT: &'static str =
+        "the Qbert two-arm crawler: 4 arm states x 4 actions; surface, slope_deg, feet, sled_cargo_g, actions_per_episode";
+    fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
+        let env = CrawlerEnv::new(self.conditions, seed)?;
+        Episodic::new(Box::new(env), self.actions_per_episode, None)
+    }
+}
+
+/// `alice`: Alice in the X- or H-maze with no firmware, her four IR readings turned into compact-q's 15
+/// states (the task the firmware performs on the chip), 3 actions, the paper's reward.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AliceSpec {
+    /// `x` or `h`.
+    #[serde(default = "x_maze")]
+    pub maze: String,
+    /// Learning cycles (200 ms each) per episode: the experiment's "episodes" are minutes by default.
+    #[serde(default = "cycles_per_minute")]
+    pub cycles_per_episode: u64,
+}
+
+fn x_maze() -> String {
+    "x".into()
+}
+fn cycles_per_minute() -> u64 {
+    tether_emulator::world::alice::CYCLES_PER_MINUTE
+}
+
+impl WorldSpec for AliceSpec {
+    const NAME: &'static str = "alice";
+    const ABOUT: &'static str =
+        "Alice in the X- or H-maze without firmware: compact-q's 15 states, 3 actions (maze = x | h, cycles_per_episode)";
+    fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
+        let kind = MazeKind::from_name(&self.maze).ok_or_else(|| EnvError::BadConfig {
+            env: "alice",
+            reason: format!("maze {:?}: use x or h", self.maze),
+        })?;
+        Episodic::new(Box::new(AliceEnv::new(kind, seed)), self.cycles_per_episode, Some(alice_state))
+    }
+}
+
+/// compact-q's 15 states from Alice's four readings (what the firmware computes on the chip).
+fn alice_state(obs: &Observation) -> Observation {
+    match obs {
+        Observation::Sensors(v) if v.len() == 4 => Observation::Discrete(compact_q_state(&[v[0], v[1], v[2], v[3]])),
+        other => other.clone(),
+    }
+}
+
+/// A task that goes on forever (safe wandering, crawling) cut into episodes of a fixed number of steps,
+/// with an optional discretisation of its observations. The robot goes on from where it was: only the
+/// first reset puts it at its start.
+#[derive(Debug)]
+struct Episodic {
+    env: Box<dyn Env>,
+    per_episode: u64,
+    steps: u64,
+    started: bool,
+    discretise: Option<fn(&Observation) -> Observation>,
+    last: Observation,
+}
+
+impl Episodic {
+    fn new(
+        env: Box<dyn Env>,
+        per_episode: u64,
+        discretise: Option<fn(&Observation) -> Observation>,
+    ) -> Result<Box<dyn Env>, EnvError> {
+        if per_episode == 0 {
+            return Err(EnvError::BadConfig { env: env.name(), reason: "an episode needs at least one step".into() });
+        }
+        Ok(Box::new(Self { env, per_episode, steps: 0, started: false, discretise, last: Observation::Discrete(0) }))
+    }
+
+    fn view(&self, obs: &Observation) -> Observation {
+        self.discretise.map_or_else(|| obs.clone(), |f| f(obs))
+    }
+}
+
+impl Env for Episodic {
+    fn name(&self) -> &'static str {
+        self.env.name()
+    }
+    fn action_count(&self) -> usize {
+        self.env.action_count()
+    }
+    fn state_count(&self) -> Option<usize> {
+        if self.discretise.is_some() { Some(15) } else { self.env.state_count() }
+    }
+    fn reset(&mut self) -> Observation {
+        self.steps = 0;
+        if !self.started {
+            self.started = true;
+            let first = self.env.reset();
+            self.last = self.view(&first);
+        }
+        self.last.clone()
+    }
+    fn step(&mut self, action: usize) -> Result<Step, EnvError> {
+        let mut step = self.env.step(action)?;
+        step.observation = self.view(&step.observation);
+        self.last = step.observation.clone();
+        self.steps += 1;
+        step.truncated |= self.steps >= self.per_episode;
+        Ok(step)
     }
 }
