@@ -131,9 +131,10 @@ fn check(got: &Envelope, want: &Expect, last_us: &mut u32) {
                     },
                 ) => {
                     assert_eq!(echo, host_time_us);
+                    // Microseconds since reset wrap after 71.6 minutes: forward in wrapping arithmetic.
                     assert!(
-                        *device_time_us >= *last_us,
-                        "device time went back: {device_time_us} < {last_us}"
+                        device_time_us.wrapping_sub(*last_us) < 1 << 31,
+                        "device time went back: {device_time_us} after {last_us}"
                     );
                     *last_us = *device_time_us;
                 }
