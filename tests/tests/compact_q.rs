@@ -407,3 +407,46 @@ fn pic_step_fits_the_cycle() {
 fn avr_step_fits_the_cycle() {
     step_budget(Mcu::Avr);
 }
+
+/// The receive path per byte: `cq_rx_byte` (COBS, CRC, store) on the bytes of LearnStart frames.
+/// On the PIC at 19200 baud a byte arrives every 520 instruction cycles; the receive interrupt takes
+/// it off the USART into the ring, so the decoder need only keep up on average, but it does so
+/// with room to spare byte by byte.
+fn rx_byte_budget(mcu: Mcu) {
+    let (mut dev, _) = Dev::booted(mcu);
+    let mut cycles = Vec::new();
+    for seed in 0..4u32 {
+        // A frame of 19 to 23 bytes with the learner idle: every byte goes through cq_rx_byte.
+        dev.send(&tether_protocol::Envelope {
+            seq: 1,
+            body: Body::LearnStart {
+                params: paper_params(seed.wrapping_mul(0x9E37_79B9)),
+            },
+        });
+        cycles.extend(dev.function_cycles("cq_rx_byte", 15));
+        assert!(dev.wait_frame(mcu.cycle_hz()).is_some(), "an Ack");
+        assert_eq!(dev.request(2, Body::LearnStop), Body::Ack);
+    }
+    cycles.sort_unstable();
+    let (median, max) = (cycles[cycles.len() / 2], cycles[cycles.len() - 1]);
+    eprintln!(
+        "{mcu:?}: cq_rx_byte {} / {median} / {max} cycles (min / median / max of {})",
+        cycles[0],
+        cycles.len()
+    );
+    assert!(
+        max * 2 < mcu.byte_cycles(),
+        "a received byte costs {max} of the {} cycles a byte takes",
+        mcu.byte_cycles()
+    );
+}
+
+#[test]
+fn pic_receive_path_keeps_up_with_19200_baud() {
+    rx_byte_budget(Mcu::Pic);
+}
+
+#[test]
+fn avr_receive_path_keeps_up_with_115200_baud() {
+    rx_byte_budget(Mcu::Avr);
+}

@@ -404,32 +404,38 @@ impl Dev {
     /// Cycles of `samples` learning cycles' work: from the entry of `cq_step` to its return (timer
     /// and receive interrupts that land inside included), the next `samples` times it runs.
     pub fn step_cycles(&mut self, samples: usize) -> Vec<u64> {
-        let limit = |c: u64, hz: u64| c + hz;
+        self.function_cycles("cq_step", samples)
+    }
+
+    /// Cycles from the entry of the C function `cname` to its return (interrupts that land inside
+    /// included), the next `samples` times it runs within a second each.
+    pub fn function_cycles(&mut self, cname: &str, samples: usize) -> Vec<u64> {
         let mut out = Vec::with_capacity(samples);
         for _ in 0..samples {
             match &mut self.chip {
                 Chip::Pic(b) => {
+                    let sym = format!("_{cname}");
                     let entry = self
                         .symbols
                         .iter()
-                        .find(|(n, _)| n == "_cq_step")
+                        .find(|(n, _)| *n == sym)
                         .map(|(_, a)| *a)
-                        .expect("_cq_step in the map");
+                        .expect("in the map");
                     let stop = b
-                        .run_until_pc(entry as u16, limit(b.cycles(), 1_000_000))
+                        .run_until_pc(entry as u16, b.cycles() + 1_000_000)
                         .expect("runs");
                     assert_eq!(
                         stop,
                         tether_emulator::pic14::RunStop::PcReached,
-                        "cq_step within a second"
+                        "{cname} within a second"
                     );
                     let start = b.cycles();
                     let ret = b.cpu().stack().last().expect("a return address");
-                    let stop = b.run_until_pc(ret, limit(start, 1_000_000)).expect("runs");
+                    let stop = b.run_until_pc(ret, start + 1_000_000).expect("runs");
                     assert_eq!(
                         stop,
                         tether_emulator::pic14::RunStop::PcReached,
-                        "cq_step returns"
+                        "{cname} returns"
                     );
                     out.push(b.cycles() - start);
                 }
@@ -437,16 +443,16 @@ impl Dev {
                     let entry = self
                         .symbols
                         .iter()
-                        .find(|(n, _)| n == "cq_step")
+                        .find(|(n, _)| n == cname)
                         .map(|(_, a)| *a)
-                        .expect("cq_step in the ELF");
+                        .expect("in the ELF");
                     let stop = b
-                        .run_until_pc(entry, limit(b.cycles(), 16_000_000))
+                        .run_until_pc(entry, b.cycles() + 16_000_000)
                         .expect("runs");
                     assert_eq!(
                         stop,
                         tether_emulator::avr::RunStop::PcReached,
-                        "cq_step within a second"
+                        "{cname} within a second"
                     );
                     let start = b.cycles();
                     // CALL pushed the return word address big-endian above SP.
@@ -455,12 +461,12 @@ impl Dev {
                     let ret_word =
                         (u32::from(sram[sp + 1 - 0x100]) << 8) | u32::from(sram[sp + 2 - 0x100]);
                     let stop = b
-                        .run_until_pc(ret_word * 2, limit(start, 16_000_000))
+                        .run_until_pc(ret_word * 2, start + 16_000_000)
                         .expect("runs");
                     assert_eq!(
                         stop,
                         tether_emulator::avr::RunStop::PcReached,
-                        "cq_step returns"
+                        "{cname} returns"
                     );
                     out.push(b.cycles() - start);
                 }
