@@ -4,9 +4,11 @@
 #   make -C firmware size     flash / RAM use of each AVR image (avr-size)
 #   make -C firmware test     the C protocol library's and crawler-q's learner's host tests
 # AVR programs need avr-gcc; PIC C programs need the cached sdcc pic14 (tools/build-sdcc-pic14.sh).
-AVR_PROGRAMS := io-server io-server-firmata crawler-q
-PIC_PROGRAMS := pic14/hello pic14/table1
-PROGRAMS     := $(AVR_PROGRAMS) $(PIC_PROGRAMS)
+AVR_PROGRAMS  := io-server io-server-firmata crawler-q
+PIC_PROGRAMS  := pic14/hello pic14/table1
+# Built for both MCUs: `check` covers both images, `size` the AVR one.
+BOTH_PROGRAMS := compact-q
+PROGRAMS      := $(AVR_PROGRAMS) $(PIC_PROGRAMS) $(BOTH_PROGRAMS)
 
 .PHONY: all check size test $(PROGRAMS)
 
@@ -17,7 +19,7 @@ check:
 	@for p in $(PROGRAMS); do echo "== $$p"; $(MAKE) -s -C $$p check || exit 1; done
 
 size:
-	@for p in $(AVR_PROGRAMS); do $(MAKE) -s -C $$p size || exit 1; done
+	@for p in $(AVR_PROGRAMS) $(BOTH_PROGRAMS); do $(MAKE) -s -C $$p size || exit 1; done
 
 test:
 	$(MAKE) -C lib test

@@ -61,6 +61,12 @@ fn compact_q_on_the_pic_learns_safe_wandering_in_the_x_maze() {
     assert!(settled > 100.0 && learning > 100.0, "minutes 10-19 {settled}, minutes 0-19 {learning}");
     assert!(outcome.minutes.iter().all(|m| m.reward_sum.abs() <= 300), "a minute has 300 cycles");
     eprintln!("compact-q in the X-maze: learning {learning:.1} a minute (minutes 10-19 {settled:.1}), greedy test {test:.1}");
+    // The firmware's sums (from its noisy ADC readings) and the world's own judgement of the same cycles
+    // (emulator/src/world/alice: +1 forward, -1 too close) agree within a few percent.
+    let device: f64 = outcome.minutes.iter().map(|m| f64::from(m.reward_sum)).sum();
+    let metrics = session.link().world().expect("wired").metrics();
+    let world = metrics.iter().find(|(n, _)| *n == "world_reward").expect("world_reward").1;
+    assert!((device - world).abs() < 0.05 * device.abs() + 50.0, "device {device}, world {world}");
     // The session saw no damage on the wire.
     let stats = session.stats();
     assert_eq!((stats.requests_timed_out, stats.mismatched_replies), (0, 0), "{stats:?}");
