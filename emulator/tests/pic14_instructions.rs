@@ -116,6 +116,25 @@ fn every_instruction_from_the_table() {
     }
 }
 
+/// The same table through the run loop (its specialised forms) with a limit of one cycle: one
+/// instruction runs, with the same result as the single step above.
+#[test]
+fn every_instruction_from_the_table_through_run() {
+    for c in CASES {
+        let mut cpu = cpu_at(0x100, c.word);
+        let mut bus = FlatBus::default();
+        cpu.w = c.w;
+        cpu.status = c.status;
+        bus.data[usize::from(F)] = c.f;
+        assert_eq!(cpu.run(&mut bus, 1), Ok(Stop::Deadline), "{}", c.name);
+        assert_eq!(cpu.w, c.want_w, "{}: W", c.name);
+        assert_eq!(bus.data[usize::from(F)], c.want_f, "{}: f", c.name);
+        assert_eq!(cpu.status, c.want_status, "{}: STATUS {:#010b}", c.name, cpu.status);
+        assert_eq!(cpu.pc, c.want_pc, "{}: PC", c.name);
+        assert_eq!(cpu.cycles, c.want_cycles, "{}: cycles", c.name);
+    }
+}
+
 #[test]
 fn call_return_retlw_use_the_stack_and_take_two_cycles() {
     // 0x000: CALL 0x010; 0x001: NOP; 0x010: RETLW 0x42

@@ -64,6 +64,16 @@ pub trait Bus {
     /// The cycle by which the core must hand control back so the board can service peripheral events.
     /// Read after every instruction, so a board keeps it in a plain field.
     fn deadline(&self) -> u64;
+
+    /// The first cycle at which the core must look up from executing: [`Bus::deadline`], or the cycle
+    /// after [`Bus::interrupt_since`] while [`Bus::interrupt_pending`] (the request is taken at the first
+    /// instruction boundary after the cycle it stands from). Compared before every instruction, so a
+    /// board keeps it in a plain field; the default derives it from the other three.
+    #[inline(always)]
+    fn due(&self) -> u64 {
+        let deadline = self.deadline();
+        if self.interrupt_pending() { deadline.min(self.interrupt_since().saturating_add(1)) } else { deadline }
+    }
 }
 
 /// A flat 512-byte register file with INTCON-style interrupt lines set by tests, for the core's unit

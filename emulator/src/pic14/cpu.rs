@@ -21,7 +21,9 @@ use core::fmt;
 use crate::pic14::bus::Bus;
 use crate::pic14::decode::{WORD_MASK, decode};
 use crate::pic14::error::CoreError;
+use crate::pic14::execute::Regs;
 use crate::pic14::instr::Instr;
+use crate::pic14::op::Op;
 use crate::pic14::regs::{config, status};
 
 /// Program memory of the PIC16F877 in 14-bit words (8K).
@@ -109,6 +111,8 @@ pub struct Cpu {
     config: u16,
     flash: Box<[u16; FLASH_WORDS]>,
     decoded: Box<[Instr; FLASH_WORDS]>,
+    /// The run loop's specialised forms of `decoded` (crate::pic14::op), kept in step with it.
+    ops: Box<[Op; FLASH_WORDS]>,
 }
 
 impl fmt::Debug for Cpu {
@@ -152,6 +156,7 @@ impl Cpu {
             config: config::ERASED,
             flash: Box::new([ERASED_WORD; FLASH_WORDS]),
             decoded: Box::new([decode(ERASED_WORD); FLASH_WORDS]),
+            ops: Box::new([Op::Generic; FLASH_WORDS]),
         };
         cpu.predecode();
         cpu
@@ -176,6 +181,10 @@ impl Cpu {
         let i = usize::from(addr & PC_MASK);
         self.flash[i] = word & WORD_MASK;
         self.decoded[i] = decode(word);
+        // The word before may fuse with this one.
+        let before = (i + FLASH_WORDS - 1) % FLASH_WORDS;
+        self.ops[before] = Op::at(&self.decoded[..], before);
+        self.ops[i] = Op::at(&self.decoded[..], i);
     }
 
     /// The program-memory word at `addr` (13 bits used).
@@ -214,6 +223,21 @@ impl Cpu {
         for (d, &w) in self.decoded.iter_mut().zip(self.flash.iter()) {
             *d = decode(w);
         }
+        for pc in 0..FLASH_WORDS {
+            self.ops[pc] = Op::at(&self.decoded[..], pc);
+        }
+    }
+
+    /// The decoded word at `pc` (13 bits used), for the run loop.
+    #[inline(always)]
+    pub(crate) fn decoded_at(&self, pc: u16) -> Instr {
+        self.decoded[usize::from(pc & PC_MASK)]
+    }
+
+    /// The specialised form at `pc` (13 bits used), for the run loop.
+    #[inline(always)]
+    pub(crate) fn op_at(&self, pc: u16) -> Op {
+        self.ops[usize::from(pc & PC_MASK)]
     }
 
     /// Power-on reset: PC 0, STATUS 0001 1000, PCLATH, FSR and W 0, stack emptied and its report
@@ -259,7 +283,7 @@ impl Cpu {
         // Kept in a register for the loop; only callers change it, between runs.
         let break_pc = self.break_pc;
         // The instruction after a wake-up runs before any interrupt is taken; handled here so the hot
-        // loop below neither reads nor writes `irq_delay`.
+        // loop never reads or writes `irq_delay`.
         if self.irq_delay {
             if self.cycles >= limit.min(bus.deadline()) {
                 return Ok(Stop::Deadline);
@@ -268,117 +292,34 @@ impl Cpu {
                 return Ok(Stop::Breakpoint);
             }
             self.irq_delay = false;
-            let instr = self.decoded[usize::from(self.pc & PC_MASK)];
-            (self.pc, self.cycles) = self.execute(bus, instr, self.pc, self.cycles)?;
+            self.step_instruction(bus)?;
             if self.state == CpuState::Sleeping {
                 return Ok(Stop::Sleeping);
             }
         }
-        // PC and cycles live in locals through the batch, so the next fetch does not wait on a store
-        // and a reload (as in the AVR core); they are stored back on every way out of the loop, and
-        // before anything that reads them from `self` (interrupt entry, the wait-loop skip).
-        let mut pc = self.pc;
-        let mut cycles = self.cycles;
-        // One compare per instruction covers the limit, the bus's deadline and a pending interrupt:
-        // all three change only through a call into the bus, so `due` is recomputed after the
-        // instructions that make one and after an interrupt entry, not before every instruction.
-        let mut due = Self::due(bus, limit);
-        let stop = loop {
-            if cycles >= due {
-                if cycles >= limit.min(bus.deadline()) {
-                    break Stop::Deadline;
-                }
-                // Not the deadline, so an interrupt that stood before this cycle.
-                (self.pc, self.cycles) = (pc, cycles);
-                self.enter_interrupt(bus)?;
-                (pc, cycles) = (self.pc, self.cycles);
-                due = Self::due(bus, limit);
-                continue;
-            }
-            if pc == break_pc {
-                break Stop::Breakpoint;
-            }
-            let instr = self.decoded[usize::from(pc & PC_MASK)];
-            if let Instr::Btfss { .. } | Instr::Btfsc { .. } = instr
-                && self.is_wait_loop_head(pc)
-            {
-                (self.pc, self.cycles) = (pc, cycles);
-                if self.skip_wait_loop(bus, instr, limit.min(bus.deadline()), break_pc) {
-                    cycles = self.cycles;
-                    // Back to the deadline check: the skip may have reached it.
-                    continue;
-                }
-            }
-            match self.execute(bus, instr, pc, cycles) {
-                Ok((next, after)) => (pc, cycles) = (next, after),
-                Err(e) => {
-                    (self.pc, self.cycles) = (pc, cycles);
-                    return Err(e);
-                }
-            }
-            if instr.calls_bus() {
-                if let Instr::Sleep = instr {
-                    break Stop::Sleeping;
-                }
-                due = Self::due(bus, limit);
-            }
-        };
-        (self.pc, self.cycles) = (pc, cycles);
-        Ok(stop)
+        // The breakpoint is an `Op::Break` in the table for this run (so the loop needs no test of its
+        // own), and the word before it runs unfused, so a fused pair never steps over it.
+        if break_pc > PC_MASK {
+            return self.run_ops(bus, limit);
+        }
+        let at = usize::from(break_pc);
+        let before = (at + FLASH_WORDS - 1) % FLASH_WORDS;
+        let saved = (self.ops[at], self.ops[before]);
+        self.ops[before] = Op::plain(self.decoded[before]);
+        self.ops[at] = Op::Break;
+        let stop = self.run_ops(bus, limit);
+        (self.ops[at], self.ops[before]) = saved;
+        stop
     }
 
-    /// The first cycle at which the run loop must look up from executing: the limit, the bus's deadline,
-    /// or the cycle after the one a pending interrupt request stands from (it is taken at the first
-    /// instruction boundary after that cycle).
-    #[inline(always)]
-    fn due<B: Bus>(bus: &B, limit: u64) -> u64 {
-        let stop = limit.min(bus.deadline());
-        if bus.interrupt_pending() { stop.min(bus.interrupt_since().saturating_add(1)) } else { stop }
-    }
-
-    /// Whether the instruction after `pc` is a GOTO whose 11-bit target is `pc` itself: the cheap
-    /// first test of [`Cpu::skip_wait_loop`], kept inline so the common BTFSS / BTFSC that heads no
-    /// wait loop costs one load rather than a call.
-    #[inline(always)]
-    fn is_wait_loop_head(&self, pc: u16) -> bool {
-        let next = pc.wrapping_add(1) & PC_MASK;
-        matches!(self.decoded[usize::from(next)], Instr::Goto { k } if k == pc & 0x07FF)
-    }
-
-    /// Returns whether it skipped. `btfss f, b` / `btfsc f, b` followed by `goto` back to it, on a register that cannot change
-    /// before the next event ([`Bus::stable`]), with the loop going on: nothing can change until
-    /// `stop`, so whole turns of the loop (3 cycles each: 1 for the test, 2 for the GOTO) are counted
-    /// at once, leaving the core at the same PC with the cycle count it would have had. The normal loop
-    /// then runs the rest exactly. (DESIGN.md: tight polling loops are skipped to the next event.)
-    #[inline(never)]
-    fn skip_wait_loop<B: Bus>(&mut self, bus: &mut B, instr: Instr, stop: u64, break_pc: u16) -> bool {
-        let next = self.pc.wrapping_add(1) & PC_MASK;
-        let Instr::Goto { k } = self.decoded[usize::from(next)] else { return false };
-        if (u16::from(self.pclath & 0x18) << 8) | k != self.pc || break_pc == next || self.irq_delay {
-            return false;
-        }
-        let (f, b, skip_if_set) = match instr {
-            Instr::Btfss { f, b } => (f, b, true),
-            Instr::Btfsc { f, b } => (f, b, false),
-            _ => return false,
-        };
-        let addr = if f == crate::pic14::regs::INDF_OFFSET {
-            (u16::from(self.status & crate::pic14::regs::status::IRP) << 1) | u16::from(self.fsr)
-        } else {
-            (u16::from(self.status & (crate::pic14::regs::status::RP1 | crate::pic14::regs::status::RP0)) << 2)
-                | u16::from(f)
-        };
-        // The core's own registers are not the bus's; INDF through FSR = INDF reads 0.
-        if matches!((addr & 0x7F) as u8, 0x00 | 0x02 | 0x03 | 0x04 | 0x0A) || !bus.stable(addr) {
-            return false;
-        }
-        let set = bus.read(addr, self.cycles) & (1 << (b & 7)) != 0;
-        if set == skip_if_set || stop <= self.cycles {
-            return false;
-        }
-        let turns = (stop - self.cycles) / 3;
-        self.cycles += 3 * turns;
-        turns > 0
+    /// Runs the instruction at the PC through the general path.
+    fn step_instruction<B: Bus>(&mut self, bus: &mut B) -> Result<(), CoreError> {
+        let mut r = Regs::of(self);
+        let instr = self.decoded_at(self.pc);
+        let done = self.execute(&mut r, bus, instr, self.pc, self.cycles);
+        r.store_to(self);
+        (self.pc, self.cycles) = done?;
+        Ok(())
     }
 
     /// Executes one instruction or takes one interrupt, ignoring limits and deadlines. A sleeping core
@@ -392,8 +333,7 @@ impl Cpu {
             return Ok(Stop::Stepped);
         }
         self.irq_delay = false;
-        let instr = self.decoded[usize::from(self.pc & PC_MASK)];
-        (self.pc, self.cycles) = self.execute(bus, instr, self.pc, self.cycles)?;
+        self.step_instruction(bus)?;
         Ok(if self.state == CpuState::Sleeping { Stop::Sleeping } else { Stop::Stepped })
     }
 
@@ -408,7 +348,7 @@ impl Cpu {
         true
     }
 
-    fn enter_interrupt<B: Bus>(&mut self, bus: &mut B) -> Result<(), CoreError> {
+    pub(crate) fn enter_interrupt<B: Bus>(&mut self, bus: &mut B) -> Result<(), CoreError> {
         self.push(self.pc, self.pc)?;
         bus.interrupt_entered(self.cycles);
         self.pc = INTERRUPT_VECTOR;

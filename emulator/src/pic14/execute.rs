@@ -1,4 +1,6 @@
-//! Executing one pre-decoded instruction: the hot loop's body.
+//! Executing one instruction: the core's registers as a value ([`Regs`]), the file accesses with their
+//! banking, the ALU operations (shared with the specialised forms of [`crate::pic14::dispatch`]), and the
+//! general `execute` that runs any [`Instr`].
 //!
 //! Each arm's comment gives the operation and the STATUS bits it touches (datasheet Table 13-2). Flags
 //! are applied after the result is stored, so an instruction whose destination is STATUS ends with the
@@ -16,41 +18,230 @@ const FILE_MASK: u16 = 0x7F;
 
 /// Bit `n` set when file offset `n` is a register the core holds itself (INDF, PCL, STATUS, FSR,
 /// PCLATH; all below 16), so the common access, to the bus, costs one predictable test.
-const CORE_FILES: u16 = (1 << INDF_OFFSET)
-    | (1 << PCL_OFFSET)
-    | (1 << STATUS_OFFSET)
-    | (1 << FSR_OFFSET)
-    | (1 << PCLATH_OFFSET);
+const CORE_FILES: u16 =
+    (1 << INDF_OFFSET) | (1 << PCL_OFFSET) | (1 << STATUS_OFFSET) | (1 << FSR_OFFSET) | (1 << PCLATH_OFFSET);
 
-/// Whether the 9-bit data address `addr` is one of [`CORE_FILES`] in its bank.
+/// Whether the 9-bit data address (or 7-bit file address) `addr` is one of [`CORE_FILES`] in its bank.
 #[inline(always)]
-fn is_core_file(addr: u16) -> bool {
+pub(crate) fn is_core_file(addr: u16) -> bool {
     let off = addr & FILE_MASK;
     off < 16 && (CORE_FILES >> off) & 1 != 0
 }
 
-impl Cpu {
+/// The core registers every instruction may touch, as one small value: the run loop keeps it in a
+/// local through a batch (so in machine registers, not behind `&mut Cpu`) and stores it back to the
+/// [`Cpu`] fields on every way out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Regs {
+    /// W.
+    pub(crate) w: u8,
+    /// STATUS.
+    pub(crate) status: u8,
+    /// FSR.
+    pub(crate) fsr: u8,
+    /// PCLATH (5 bits).
+    pub(crate) pclath: u8,
+}
+
+/// An ALU result: the value and the STATUS bits the operation sets (`mask` selects them, `bits` holds
+/// their new values). Applied after the value is stored, as the datasheet orders it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Alu {
+    /// The result.
+    pub(crate) value: u8,
+    /// Which STATUS bits the operation sets.
+    pub(crate) mask: u8,
+    /// Their values.
+    pub(crate) bits: u8,
+}
+
+/// The ALU operations of the byte-oriented file instructions: `v` the file's value, `w` W, `s`
+/// STATUS before the instruction.
+pub(crate) mod alu {
+    use super::Alu;
+    use crate::pic14::regs::status::{C, DC, Z};
+
+    #[inline(always)]
+    fn z(value: u8) -> u8 {
+        if value == 0 { Z } else { 0 }
+    }
+
+    /// `a + b + carry_in` with C (carry out of bit 7), DC (out of bit 3) and Z; SUBWF / SUBLW add the
+    /// two's complement, so C and DC are "not borrow", as the datasheet defines them.
+    #[inline(always)]
+    pub(crate) fn add(a: u8, b: u8, carry_in: u8) -> Alu {
+        let sum = u16::from(a) + u16::from(b) + u16::from(carry_in);
+        let value = sum as u8;
+        let c = if sum > 0xFF { C } else { 0 };
+        let dc = if (a & 0x0F) + (b & 0x0F) + carry_in > 0x0F {
+            DC
+        } else {
+            0
+        };
+        Alu {
+            value,
+            mask: C | DC | Z,
+            bits: c | dc | z(value),
+        }
+    }
+
+    /// `a - b` as `a + !b + 1`.
+    #[inline(always)]
+    pub(crate) fn sub(a: u8, b: u8) -> Alu {
+        add(a, !b, 1)
+    }
+
+    /// A result that sets Z only.
+    #[inline(always)]
+    pub(crate) fn zero(value: u8) -> Alu {
+        Alu {
+            value,
+            mask: Z,
+            bits: z(value),
+        }
+    }
+
+    /// A result that sets no flag.
+    #[inline(always)]
+    pub(crate) fn plain(value: u8) -> Alu {
+        Alu {
+            value,
+            mask: 0,
+            bits: 0,
+        }
+    }
+
+    /// ADDWF: W + f.
+    #[inline(always)]
+    pub(crate) fn addwf(v: u8, w: u8, _s: u8) -> Alu {
+        add(w, v, 0)
+    }
+    /// ANDWF: W & f.
+    #[inline(always)]
+    pub(crate) fn andwf(v: u8, w: u8, _s: u8) -> Alu {
+        zero(w & v)
+    }
+    /// COMF: ~f.
+    #[inline(always)]
+    pub(crate) fn comf(v: u8, _w: u8, _s: u8) -> Alu {
+        zero(!v)
+    }
+    /// DECF: f - 1.
+    #[inline(always)]
+    pub(crate) fn decf(v: u8, _w: u8, _s: u8) -> Alu {
+        zero(v.wrapping_sub(1))
+    }
+    /// DECFSZ: f - 1, no flags.
+    #[inline(always)]
+    pub(crate) fn decfsz(v: u8, _w: u8, _s: u8) -> Alu {
+        plain(v.wrapping_sub(1))
+    }
+    /// INCF: f + 1.
+    #[inline(always)]
+    pub(crate) fn incf(v: u8, _w: u8, _s: u8) -> Alu {
+        zero(v.wrapping_add(1))
+    }
+    /// INCFSZ: f + 1, no flags.
+    #[inline(always)]
+    pub(crate) fn incfsz(v: u8, _w: u8, _s: u8) -> Alu {
+        plain(v.wrapping_add(1))
+    }
+    /// IORWF: W | f.
+    #[inline(always)]
+    pub(crate) fn iorwf(v: u8, w: u8, _s: u8) -> Alu {
+        zero(w | v)
+    }
+    /// MOVF: f.
+    #[inline(always)]
+    pub(crate) fn movf(v: u8, _w: u8, _s: u8) -> Alu {
+        zero(v)
+    }
+    /// RLF: f << 1 | C, C = f<7>.
+    #[inline(always)]
+    pub(crate) fn rlf(v: u8, _w: u8, s: u8) -> Alu {
+        Alu {
+            value: (v << 1) | (s & C),
+            mask: C,
+            bits: v >> 7,
+        }
+    }
+    /// RRF: C << 7 | f >> 1, C = f<0>.
+    #[inline(always)]
+    pub(crate) fn rrf(v: u8, _w: u8, s: u8) -> Alu {
+        Alu {
+            value: (v >> 1) | ((s & C) << 7),
+            mask: C,
+            bits: v & 1,
+        }
+    }
+    /// SUBWF: f - W.
+    #[inline(always)]
+    pub(crate) fn subwf(v: u8, w: u8, _s: u8) -> Alu {
+        sub(v, w)
+    }
+    /// SWAPF: nibbles swapped, no flags.
+    #[inline(always)]
+    pub(crate) fn swapf(v: u8, _w: u8, _s: u8) -> Alu {
+        plain(v.rotate_left(4))
+    }
+    /// XORWF: W ^ f.
+    #[inline(always)]
+    pub(crate) fn xorwf(v: u8, w: u8, _s: u8) -> Alu {
+        zero(w ^ v)
+    }
+}
+
+impl Regs {
+    /// The registers of `cpu`.
+    #[inline(always)]
+    pub(crate) fn of(cpu: &Cpu) -> Self {
+        Self {
+            w: cpu.w,
+            status: cpu.status,
+            fsr: cpu.fsr,
+            pclath: cpu.pclath,
+        }
+    }
+
+    /// Stores them back into `cpu`.
+    #[inline(always)]
+    pub(crate) fn store_to(self, cpu: &mut Cpu) {
+        (cpu.w, cpu.status, cpu.fsr, cpu.pclath) = (self.w, self.status, self.fsr, self.pclath);
+    }
+
     /// The 9-bit data address of file `f`: RP1:RP0 above `f`, or IRP:FSR for INDF.
     #[inline(always)]
-    fn address(&self, f: u8) -> u16 {
+    pub(crate) fn address(&self, f: u8) -> u16 {
         if f == INDF_OFFSET {
-            (u16::from(self.status & status::IRP) << 1) | u16::from(self.fsr)
+            self.indirect_address()
         } else {
             self.direct_address(f)
         }
     }
 
+    /// IRP:FSR, the 9-bit address INDF reaches.
+    #[inline(always)]
+    pub(crate) fn indirect_address(&self) -> u16 {
+        (u16::from(self.status & status::IRP) << 1) | u16::from(self.fsr)
+    }
+
     /// The 9-bit data address of file `f` (not INDF) in the bank STATUS.RP1:RP0 selects.
     #[inline(always)]
-    fn direct_address(&self, f: u8) -> u16 {
+    pub(crate) fn direct_address(&self, f: u8) -> u16 {
         (u16::from(self.status & (status::RP1 | status::RP0)) << 2) | u16::from(f)
+    }
+
+    /// The page bits a GOTO or CALL takes from PCLATH<4:3>, above its 11-bit target.
+    #[inline(always)]
+    pub(crate) fn page(&self) -> u16 {
+        u16::from(self.pclath & 0x18) << 8
     }
 
     /// Reads file `f` in the current bank. INDF through FSR pointing at INDF reads 0 (datasheet 2.5);
     /// PCL reads the low byte of PC + 1, the address the core has already fetched (`pc` is the
     /// instruction's own address).
     #[inline(always)]
-    fn read_f<B: Bus>(&mut self, bus: &mut B, f: u8, pc: u16, cycle: u64) -> u8 {
+    pub(crate) fn read_f<B: Bus>(&self, bus: &mut B, f: u8, pc: u16, cycle: u64) -> u8 {
         // Most accesses are direct ones to the bus: `f` itself is no core file (INDF is one).
         if !is_core_file(u16::from(f)) {
             return bus.read(self.direct_address(f), cycle);
@@ -73,7 +264,7 @@ impl Cpu {
     /// (PCLATH<4:0>:value), which costs the instruction a second cycle. INDF through FSR pointing at
     /// INDF writes nothing; TO and PD of STATUS are read-only.
     #[inline(always)]
-    fn write_f<B: Bus>(&mut self, bus: &mut B, f: u8, value: u8, cycle: u64) -> Option<u16> {
+    pub(crate) fn write_f<B: Bus>(&mut self, bus: &mut B, f: u8, value: u8, cycle: u64) -> Option<u16> {
         if !is_core_file(u16::from(f)) {
             bus.write(self.direct_address(f), value, cycle);
             return None;
@@ -94,58 +285,67 @@ impl Cpu {
         None
     }
 
-    /// A write to STATUS: TO and PD are read-only. STATUS is at offset 3 of every bank, so a BCF / BSF
-    /// with `f` = STATUS comes here directly.
+    /// A write to STATUS: TO and PD are read-only.
     #[inline(always)]
-    fn write_status(&mut self, value: u8) {
+    pub(crate) fn write_status(&mut self, value: u8) {
         self.status = (self.status & status::READ_ONLY) | (value & !status::READ_ONLY);
     }
 
-    /// Stores a result to W (`d` clear) or to file `f`.
+    /// Sets the flags of an ALU result.
     #[inline(always)]
-    fn store<B: Bus>(&mut self, bus: &mut B, f: u8, d: bool, value: u8, cycle: u64) -> Option<u16> {
-        if d {
-            self.write_f(bus, f, value, cycle)
+    pub(crate) fn apply(&mut self, a: Alu) {
+        self.status = (self.status & !a.mask) | a.bits;
+    }
+
+    /// A byte-oriented file instruction through the general access: read `f`, compute, store to W
+    /// (`d` clear) or `f`, then set the flags. Returns the result and the PC a write to PCL loaded.
+    #[inline(always)]
+    fn file_op<B: Bus>(
+        &mut self,
+        bus: &mut B,
+        f: u8,
+        d: bool,
+        pc: u16,
+        cycle: u64,
+        op: impl FnOnce(u8, u8, u8) -> Alu,
+    ) -> (u8, Option<u16>) {
+        let a = op(self.read_f(bus, f, pc, cycle), self.w, self.status);
+        let jump = if d {
+            self.write_f(bus, f, a.value, cycle)
         } else {
-            self.w = value;
+            self.w = a.value;
             None
-        }
+        };
+        self.apply(a);
+        (a.value, jump)
+    }
+}
+
+impl Cpu {
+    /// [`Cpu::execute`] kept out of line, for the run loop's rare instructions (SLEEP, CLRWDT, RETFIE,
+    /// accesses to the core's own files, invalid words), so the hot loop stays small. The registers
+    /// go by value so the loop's copy never has its address taken.
+    #[inline(never)]
+    pub(crate) fn execute_outlined<B: Bus>(
+        &mut self,
+        mut r: Regs,
+        bus: &mut B,
+        instr: Instr,
+        pc: u16,
+        start: u64,
+    ) -> Result<(Regs, u16, u64), CoreError> {
+        let (next, cycles) = self.execute(&mut r, bus, instr, pc, start)?;
+        Ok((r, next, cycles))
     }
 
-    #[inline(always)]
-    fn set_flag(&mut self, bit: u8, on: bool) {
-        self.status = if on { self.status | bit } else { self.status & !bit };
-    }
-
-    #[inline(always)]
-    fn set_z(&mut self, value: u8) {
-        self.set_flag(status::Z, value == 0);
-    }
-
-    /// `a + b` with C (carry out of bit 7), DC (carry out of bit 3) and Z; SUBWF / SUBLW add the two's
-    /// complement, so C and DC are "not borrow", as the datasheet defines them.
-    #[inline(always)]
-    fn add_flags(&mut self, a: u8, b: u8, carry_in: u8) -> u8 {
-        let sum = u16::from(a) + u16::from(b) + u16::from(carry_in);
-        let r = sum as u8;
-        self.set_flag(status::C, sum > 0xFF);
-        self.set_flag(status::DC, (a & 0x0F) + (b & 0x0F) + carry_in > 0x0F);
-        r
-    }
-
-    /// `a - b` as `a + !b + 1`.
-    #[inline(always)]
-    fn sub_flags(&mut self, a: u8, b: u8) -> u8 {
-        self.add_flags(a, !b, 1)
-    }
-
-    /// Executes `instr`, the instruction at `pc` starting at cycle `start`, and returns the next PC and
-    /// the cycle it starts in. `self.pc` and `self.cycles` are neither read nor written: the run loop
-    /// keeps both in registers through a batch and stores them when it returns. The only error is a
-    /// stack overflow the core was told to stop on, or an invalid word.
+    /// Executes `instr`, the instruction at `pc` starting at cycle `start`, on the registers `r`, and
+    /// returns the next PC and the cycle it starts in. `self.pc`, `self.cycles` and the register fields
+    /// are neither read nor written (the stack and the run state are). The only error is a stack
+    /// overflow the core was told to stop on, or an invalid word.
     #[inline(always)]
     pub(crate) fn execute<B: Bus>(
         &mut self,
+        r: &mut Regs,
         bus: &mut B,
         instr: Instr,
         pc: u16,
@@ -158,180 +358,121 @@ impl Cpu {
         let mut cycles = 1;
         match instr {
             // ADDWF f,d: dest = W + f. C, DC, Z.
-            Addwf { f, d } => {
-                let v = self.read_f(bus, f, pc, start);
-                let r = self.add_flags(self.w, v, 0);
-                let flags = self.status & (status::C | status::DC);
-                jump = self.store(bus, f, d, r, start);
-                self.status = (self.status & !(status::C | status::DC)) | flags;
-                self.set_z(r);
-            }
+            Addwf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::addwf).1,
             // ANDWF f,d: dest = W & f. Z.
-            Andwf { f, d } => {
-                let r = self.w & self.read_f(bus, f, pc, start);
-                jump = self.store(bus, f, d, r, start);
-                self.set_z(r);
-            }
+            Andwf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::andwf).1,
             // CLRF f: f = 0, Z = 1.
             Clrf { f } => {
-                jump = self.write_f(bus, f, 0, start);
-                self.status |= status::Z;
+                jump = r.write_f(bus, f, 0, start);
+                r.status |= status::Z;
             }
             // CLRW: W = 0, Z = 1.
             Clrw => {
-                self.w = 0;
-                self.status |= status::Z;
+                r.w = 0;
+                r.status |= status::Z;
             }
             // COMF f,d: dest = ~f. Z.
-            Comf { f, d } => {
-                let r = !self.read_f(bus, f, pc, start);
-                jump = self.store(bus, f, d, r, start);
-                self.set_z(r);
-            }
+            Comf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::comf).1,
             // DECF f,d: dest = f - 1. Z.
-            Decf { f, d } => {
-                let r = self.read_f(bus, f, pc, start).wrapping_sub(1);
-                jump = self.store(bus, f, d, r, start);
-                self.set_z(r);
-            }
+            Decf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::decf).1,
             // DECFSZ f,d: dest = f - 1, skip the next instruction if the result is 0. No flags.
             Decfsz { f, d } => {
-                let r = self.read_f(bus, f, pc, start).wrapping_sub(1);
-                jump = self.store(bus, f, d, r, start);
-                if r == 0 {
+                let v;
+                (v, jump) = r.file_op(bus, f, d, pc, start, alu::decfsz);
+                if v == 0 {
                     next = pc.wrapping_add(2);
                     cycles = 2;
                 }
             }
             // INCF f,d: dest = f + 1. Z.
-            Incf { f, d } => {
-                let r = self.read_f(bus, f, pc, start).wrapping_add(1);
-                jump = self.store(bus, f, d, r, start);
-                self.set_z(r);
-            }
+            Incf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::incf).1,
             // INCFSZ f,d: dest = f + 1, skip if the result is 0. No flags.
             Incfsz { f, d } => {
-                let r = self.read_f(bus, f, pc, start).wrapping_add(1);
-                jump = self.store(bus, f, d, r, start);
-                if r == 0 {
+                let v;
+                (v, jump) = r.file_op(bus, f, d, pc, start, alu::incfsz);
+                if v == 0 {
                     next = pc.wrapping_add(2);
                     cycles = 2;
                 }
             }
             // IORWF f,d: dest = W | f. Z.
-            Iorwf { f, d } => {
-                let r = self.w | self.read_f(bus, f, pc, start);
-                jump = self.store(bus, f, d, r, start);
-                self.set_z(r);
-            }
+            Iorwf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::iorwf).1,
             // MOVF f,d: dest = f. Z.
-            Movf { f, d } => {
-                let r = self.read_f(bus, f, pc, start);
-                jump = self.store(bus, f, d, r, start);
-                self.set_z(r);
-            }
+            Movf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::movf).1,
             // MOVWF f: f = W. No flags.
-            Movwf { f } => {
-                jump = self.write_f(bus, f, self.w, start);
-            }
+            Movwf { f } => jump = r.write_f(bus, f, r.w, start),
             // NOP.
             Nop => {}
             // RLF f,d: dest = f << 1 | C, C = f<7>.
-            Rlf { f, d } => {
-                let v = self.read_f(bus, f, pc, start);
-                let r = (v << 1) | (self.status & status::C);
-                jump = self.store(bus, f, d, r, start);
-                self.set_flag(status::C, v & 0x80 != 0);
-            }
+            Rlf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::rlf).1,
             // RRF f,d: dest = C << 7 | f >> 1, C = f<0>.
-            Rrf { f, d } => {
-                let v = self.read_f(bus, f, pc, start);
-                let r = (v >> 1) | ((self.status & status::C) << 7);
-                jump = self.store(bus, f, d, r, start);
-                self.set_flag(status::C, v & 1 != 0);
-            }
+            Rrf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::rrf).1,
             // SUBWF f,d: dest = f - W. C, DC (not borrow), Z.
-            Subwf { f, d } => {
-                let v = self.read_f(bus, f, pc, start);
-                let r = self.sub_flags(v, self.w);
-                let flags = self.status & (status::C | status::DC);
-                jump = self.store(bus, f, d, r, start);
-                self.status = (self.status & !(status::C | status::DC)) | flags;
-                self.set_z(r);
-            }
+            Subwf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::subwf).1,
             // SWAPF f,d: dest = f<3:0>:f<7:4>. No flags.
-            Swapf { f, d } => {
-                let r = self.read_f(bus, f, pc, start).rotate_left(4);
-                jump = self.store(bus, f, d, r, start);
-            }
+            Swapf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::swapf).1,
             // XORWF f,d: dest = W ^ f. Z.
-            Xorwf { f, d } => {
-                let r = self.w ^ self.read_f(bus, f, pc, start);
-                jump = self.store(bus, f, d, r, start);
-                self.set_z(r);
-            }
+            Xorwf { f, d } => jump = r.file_op(bus, f, d, pc, start, alu::xorwf).1,
             // BCF f,b: f<b> = 0 (a read-modify-write of the whole register).
-            Bcf { f, b } if f == STATUS_OFFSET => self.write_status(self.status & !(1 << (b & 7))),
             Bcf { f, b } => {
-                let r = self.read_f(bus, f, pc, start) & !(1 << (b & 7));
-                jump = self.write_f(bus, f, r, start);
+                let v = r.read_f(bus, f, pc, start) & !(1 << (b & 7));
+                jump = r.write_f(bus, f, v, start);
             }
             // BSF f,b: f<b> = 1 (read-modify-write).
-            Bsf { f, b } if f == STATUS_OFFSET => self.write_status(self.status | (1 << (b & 7))),
             Bsf { f, b } => {
-                let r = self.read_f(bus, f, pc, start) | (1 << (b & 7));
-                jump = self.write_f(bus, f, r, start);
+                let v = r.read_f(bus, f, pc, start) | (1 << (b & 7));
+                jump = r.write_f(bus, f, v, start);
             }
             // BTFSC f,b: skip if f<b> is 0.
             Btfsc { f, b } => {
-                // STATUS (the flag tests compiled code is full of) is read without the banking.
-                let v = if f == STATUS_OFFSET { self.status } else { self.read_f(bus, f, pc, start) };
-                if v & (1 << (b & 7)) == 0 {
+                if r.read_f(bus, f, pc, start) & (1 << (b & 7)) == 0 {
                     next = pc.wrapping_add(2);
                     cycles = 2;
                 }
             }
             // BTFSS f,b: skip if f<b> is 1.
             Btfss { f, b } => {
-                let v = if f == STATUS_OFFSET { self.status } else { self.read_f(bus, f, pc, start) };
-                if v & (1 << (b & 7)) != 0 {
+                if r.read_f(bus, f, pc, start) & (1 << (b & 7)) != 0 {
                     next = pc.wrapping_add(2);
                     cycles = 2;
                 }
             }
             // ADDLW k: W = W + k. C, DC, Z.
             Addlw { k } => {
-                self.w = self.add_flags(self.w, k, 0);
-                self.set_z(self.w);
+                let a = alu::add(r.w, k, 0);
+                r.w = a.value;
+                r.apply(a);
             }
             // ANDLW k: W = W & k. Z.
             Andlw { k } => {
-                self.w &= k;
-                self.set_z(self.w);
+                let a = alu::zero(r.w & k);
+                r.w = a.value;
+                r.apply(a);
             }
             // CALL k: push PC + 1; PC<10:0> = k, PC<12:11> = PCLATH<4:3>. 2 cycles.
             Call { k } => {
                 self.push(next, pc)?;
-                next = (u16::from(self.pclath & 0x18) << 8) | k;
+                next = r.page() | k;
                 cycles = 2;
             }
             // CLRWDT: watchdog and prescaler cleared; TO = 1, PD = 1.
             Clrwdt => {
                 bus.clear_watchdog(start);
-                self.status |= status::TO | status::PD;
+                r.status |= status::TO | status::PD;
             }
             // GOTO k: PC<10:0> = k, PC<12:11> = PCLATH<4:3>. 2 cycles.
             Goto { k } => {
-                next = (u16::from(self.pclath & 0x18) << 8) | k;
+                next = r.page() | k;
                 cycles = 2;
             }
             // IORLW k: W = W | k. Z.
             Iorlw { k } => {
-                self.w |= k;
-                self.set_z(self.w);
+                let a = alu::zero(r.w | k);
+                r.w = a.value;
+                r.apply(a);
             }
             // MOVLW k: W = k. No flags.
-            Movlw { k } => self.w = k,
+            Movlw { k } => r.w = k,
             // RETFIE: pop PC, GIE = 1. 2 cycles.
             Retfie => {
                 next = self.pop();
@@ -340,7 +481,7 @@ impl Cpu {
             }
             // RETLW k: W = k, pop PC. 2 cycles.
             Retlw { k } => {
-                self.w = k;
+                r.w = k;
                 next = self.pop();
                 cycles = 2;
             }
@@ -352,18 +493,20 @@ impl Cpu {
             // SLEEP: watchdog and prescaler cleared; PD = 0, TO = 1; the core stops.
             Sleep => {
                 bus.sleep(start);
-                self.status = (self.status | status::TO) & !status::PD;
+                r.status = (r.status | status::TO) & !status::PD;
                 self.state = CpuState::Sleeping;
             }
             // SUBLW k: W = k - W. C, DC (not borrow), Z.
             Sublw { k } => {
-                self.w = self.sub_flags(k, self.w);
-                self.set_z(self.w);
+                let a = alu::sub(k, r.w);
+                r.w = a.value;
+                r.apply(a);
             }
             // XORLW k: W = W ^ k. Z.
             Xorlw { k } => {
-                self.w ^= k;
-                self.set_z(self.w);
+                let a = alu::zero(r.w ^ k);
+                r.w = a.value;
+                r.apply(a);
             }
             Invalid { word } => return Err(CoreError::InvalidInstruction { pc, word }),
         }

@@ -144,6 +144,9 @@ pub struct Io {
     pub gpio: Gpio,
     sched: Scheduler<SLOTS>,
     deadline: u64,
+    /// The deadline, or the cycle after `irq_since` while `irq` is set: [`Bus::due`], kept in a field
+    /// because the core compares it before every instruction.
+    due: u64,
     irq: bool,
     /// The cycle `irq` last became true.
     irq_since: u64,
@@ -183,6 +186,7 @@ impl Io {
             gpio: Gpio::default(),
             sched: Scheduler::new(),
             deadline: u64::MAX,
+            due: u64::MAX,
             irq: false,
             irq_since: 0,
             wake: false,
@@ -333,7 +337,7 @@ impl Io {
     fn reschedule_timer0(&mut self) {
         let due = if self.asleep { None } else { self.timer0.next_overflow() };
         self.sched.set(SLOT_TMR0, due);
-        self.deadline = self.sched.next_cycle();
+        self.refresh_deadline();
     }
 
     /// A TMR2 period starts at `cycle`: each CCP in PWM mode sets its pin (unless its duty is 0) and
@@ -386,7 +390,7 @@ impl Io {
             };
             self.sched.set(slot, due);
         }
-        self.deadline = self.sched.next_cycle();
+        self.refresh_deadline();
     }
 
     /// A compare match of CCP `i` at `at`.
@@ -415,7 +419,14 @@ impl Io {
 
     fn reschedule_watchdog(&mut self) {
         self.sched.set(SLOT_WDT, self.watchdog.due(self.timer0.option));
+        self.refresh_deadline();
+    }
+
+    /// The scheduler's next event is the deadline; [`Bus::due`] follows it.
+    #[inline(always)]
+    fn refresh_deadline(&mut self) {
         self.deadline = self.sched.next_cycle();
+        self.due = if self.irq { self.deadline.min(self.irq_since.saturating_add(1)) } else { self.deadline };
     }
 
     /// Recomputes the interrupt and wake lines from INTCON / PIRs / PIEs, and the deadline.
@@ -428,7 +439,7 @@ impl Io {
             self.irq_since = cycle;
         }
         self.irq = irq;
-        self.deadline = self.sched.next_cycle();
+        self.refresh_deadline();
     }
 
     /// Handles every event due at or before `now`.
@@ -669,7 +680,7 @@ impl Bus for Io {
                     // Clearing GO (or ADON) aborts a conversion: no result, no ADIF.
                     self.sched.cancel(SLOT_ADC);
                 }
-                self.deadline = self.sched.next_cycle();
+                self.refresh_deadline();
             }
             EEDATA => self.eeprom.eedata = value,
             EEADR => self.eeprom.eeadr = value,
@@ -678,7 +689,7 @@ impl Bus for Io {
             EECON1 if self.eeprom.write_eecon1(value) => {
                 let t = self.instruction_hz * crate::pic14::peripherals::eeprom::WRITE_TIME_US / 1_000_000;
                 self.sched.schedule(SLOT_EE, cycle + t.max(1));
-                self.deadline = self.sched.next_cycle();
+                self.refresh_deadline();
             }
             EECON1 => {}
             EECON2 => self.eeprom.write_eecon2(value),
@@ -738,5 +749,10 @@ impl Bus for Io {
     #[inline(always)]
     fn deadline(&self) -> u64 {
         self.deadline
+    }
+
+    #[inline(always)]
+    fn due(&self) -> u64 {
+        self.due
     }
 }
