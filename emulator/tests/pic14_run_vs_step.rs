@@ -1,4 +1,4 @@
-//! The run loop's specialised forms (fused STATUS tests and GOTOs, direct / INDF / FSR accesses,
+//! The run loop's specialised forms (fused STATUS tests and GOTOs, fused MOVF / MOVWF copies, direct / INDF / FSR accesses,
 //! registers in locals) against the general single-step path, on random programs: every register, the
 //! data memory, the stack and the cycle count must agree after every batch, whatever the limits, the
 //! breakpoint and a pending interrupt cut the program into.
@@ -47,6 +47,12 @@ fn program(rng: &mut Rng) -> Vec<u16> {
         let at = rng.below(PROGRAM_WORDS - 1) as usize;
         words[at] = 0x1800 | (rng.below(2) as u16) << 10 | (rng.below(8) as u16) << 7 | 0x03;
         words[at + 1] = 0x2800 | rng.below(PROGRAM_WORDS) as u16;
+    }
+    // And `movf f, w` + `movwf g` copies, another fused form.
+    for _ in 0..6 {
+        let at = rng.below(PROGRAM_WORDS - 1) as usize;
+        words[at] = 0x0800 | u16::from(FILES[rng.below(FILES.len() as u64) as usize]);
+        words[at + 1] = 0x0080 | u16::from(FILES[rng.below(FILES.len() as u64) as usize]);
     }
     words
 }

@@ -247,6 +247,25 @@ impl Cpu {
                         (pc.wrapping_add(1), 1)
                     }
                 }
+                // MOVF then MOVWF, with the same stop between them as the fused GOTO above.
+                Op::CopyD { f, g } => {
+                    let v = rmw::<DIR, B>(&mut r, bus, f, false, pc, cycles, alu::movf).0;
+                    if cycles + 1 < limit && cycles + 1 < bus.due() {
+                        store::<DIR, B>(&mut r, bus, g, v, cycles + 1);
+                        (pc.wrapping_add(2), 2)
+                    } else {
+                        (pc.wrapping_add(1), 1)
+                    }
+                }
+                Op::CopyI { g } => {
+                    let v = rmw::<IND, B>(&mut r, bus, 0, false, pc, cycles, alu::movf).0;
+                    if cycles + 1 < limit && cycles + 1 < bus.due() {
+                        store::<DIR, B>(&mut r, bus, g, v, cycles + 1);
+                        (pc.wrapping_add(2), 2)
+                    } else {
+                        (pc.wrapping_add(1), 1)
+                    }
+                }
                 Op::WaitLoop => {
                     let stop = limit.min(bus.deadline());
                     if let Some(after) = self.skip_wait_loop(&r, bus, pc, cycles, stop) {

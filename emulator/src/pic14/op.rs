@@ -7,6 +7,7 @@
 //! - BCF / BSF / BTFSC / BTFSS on STATUS (`S`) never touch the bus, and a STATUS test followed by a
 //!   GOTO (`btfsc STATUS, Z` / `goto x`, compiled code's every `if`) is one fused form that still costs
 //!   the two instructions' cycles and stops between them when a deadline or an interrupt falls there.
+//! - `movf f, w` / `movwf g` (a copy through W) is one fused form too, with the same stop between.
 //! - A BTFSS / BTFSC heading a two-word wait loop (`goto` back to itself) is [`Op::WaitLoop`].
 //! - Everything else (SLEEP, CLRWDT, RETFIE, byte instructions on PCL / STATUS / PCLATH, invalid
 //!   words) is [`Op::Generic`]: the general [`Instr`] path, out of line.
@@ -187,6 +188,10 @@ pub(crate) enum Op {
         mask: u8,
         k: u16,
     },
+    /// `movf f, w` then `movwf g`, both direct: the copy compiled code is full of.
+    CopyD { f: u8, g: u8 },
+    /// `movf INDF, w` then `movwf g` (direct).
+    CopyI { g: u8 },
     /// A BTFSS / BTFSC whose next word is a GOTO to it (the [`Instr`] has the operands).
     WaitLoop,
     Addlw {
@@ -389,6 +394,15 @@ impl Op {
         let (Some(&instr), Some(&next)) = (decoded.get(pc % n), decoded.get((pc + 1) % n)) else {
             return Op::Generic;
         };
+        if let (Instr::Movf { f, d: false }, Instr::Movwf { f: g }) = (instr, next)
+            && access(g) == Access::Direct
+        {
+            match access(f) {
+                Access::Direct => return Op::CopyD { f, g },
+                Access::Indf => return Op::CopyI { g },
+                _ => {}
+            }
+        }
         let Instr::Goto { k } = next else {
             return Op::plain(instr);
         };
@@ -439,6 +453,11 @@ mod tests {
             Op::BtfssD { f: 0x0C, mask: 16 }
         );
         assert_eq!(Op::plain(Instr::Movwf { f: 0x02 }), Op::Generic);
+        let movf = |f| Instr::Movf { f, d: false };
+        let movwf = |f| Instr::Movwf { f };
+        assert_eq!(Op::at(&[movf(0x21), movwf(0x22)], 0), Op::CopyD { f: 0x21, g: 0x22 });
+        assert_eq!(Op::at(&[movf(0x00), movwf(0x22)], 0), Op::CopyI { g: 0x22 });
+        assert_eq!(Op::at(&[movf(0x21), movwf(0x04)], 0), Op::MovfD { f: 0x21, d: false });
         assert_eq!(Op::plain(Instr::Movf { f: 0x00, d: false }), Op::MovfI { d: false });
     }
 }
