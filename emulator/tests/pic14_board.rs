@@ -247,3 +247,96 @@ fn ccp1_pwm_drives_rc2_from_tmr2_period_and_duty() {
     assert_eq!(edges, vec![(110, true), (160, false), (210, true), (260, false), (310, true)]);
     assert_eq!(b.register(0x16), 50, "duty latched into CCPR1H");
 }
+
+/// TMR1 on at 1:1 (T1CON 0x10), CCP1CON (0x17) = `mode`, CCP2CON (0x1D) = every rising edge, then spin;
+/// RC2 and RC1 stay inputs (TRISC resets to all ones), so the edges come from outside.
+fn capture_board(mode: u8) -> Pic16f877 {
+    board(&[movlw(0x01), movwf(0x10), movlw(mode), movwf(0x17), movlw(0x05), movwf(0x1D), goto(6)], CONFIG_WDT_OFF)
+}
+
+fn tmr1(b: &Pic16f877) -> u16 {
+    u16::from_le_bytes([b.register(0x0E), b.register(0x0F)])
+}
+
+/// Drives `edges` pulses on RC2 (high at k * 100, low at k * 100 + 50); returns after each edge of the
+/// mode's kind TMR1's count at that edge and what CCPR1 holds then.
+fn pulse_rc2(b: &mut Pic16f877, edges: u64, falling: bool) -> Vec<(u16, u16)> {
+    let mut seen = Vec::new();
+    for k in 1..=edges {
+        for (at, high) in [(k * 100, true), (k * 100 + 50, false)] {
+            b.run_until(at).unwrap();
+            let t = tmr1(b);
+            b.set_pin(Port::C, 2, high).unwrap();
+            if high != falling {
+                seen.push((t, b.io().ccp[0].ccpr()));
+            }
+        }
+    }
+    seen
+}
+
+#[test]
+fn ccp_capture_latches_tmr1_on_rc2_edges_every_edge_or_every_4th_or_16th_rising() {
+    // Every rising edge (0101) and every falling edge (0100): each one captures, and sets CCP1IF.
+    for (mode, falling) in [(0x05, false), (0x04, true)] {
+        let mut b = capture_board(mode);
+        for (t, ccpr) in pulse_rc2(&mut b, 5, falling) {
+            assert_eq!(ccpr, t, "mode {mode:04b}: CCPR1 is TMR1 at the edge");
+            assert!(t > 0);
+        }
+        assert_ne!(b.io().pir1 & 0x04, 0, "CCP1IF");
+    }
+    // Every 4th / 16th rising edge: the prescaler starts cleared, so the 4th (16th) edge is the first
+    // capture; the edges between leave CCPR1 and CCP1IF alone.
+    for (mode, every) in [(0x06, 4usize), (0x07, 16)] {
+        let mut b = capture_board(mode);
+        let seen = pulse_rc2(&mut b, 2 * every as u64, false);
+        for (i, &(t, ccpr)) in seen.iter().enumerate() {
+            let n = i + 1;
+            let want = if n < every { 0 } else { seen[(n / every) * every - 1].0 };
+            assert_eq!(ccpr, want, "mode {mode:04b}, rising edge {n}: TMR1 {t}");
+        }
+        assert_ne!(b.io().pir1 & 0x04, 0, "CCP1IF");
+        let mut b = capture_board(mode);
+        pulse_rc2(&mut b, every as u64 - 1, false);
+        assert_eq!(b.io().pir1 & 0x04, 0, "no CCP1IF before the {every}th edge");
+    }
+}
+
+#[test]
+fn ccp2_captures_on_rc1_and_leaving_capture_mode_clears_the_prescaler() {
+    let mut b = capture_board(0x06);
+    b.run_until(100).unwrap();
+    let t = tmr1(&b);
+    b.set_pin(Port::C, 1, true).unwrap();
+    assert_eq!(b.io().ccp[1].ccpr(), t, "CCPR2 is TMR1 at the RC1 edge");
+    assert_ne!(b.io().pir2 & 0x01, 0, "CCP2IF");
+
+    // CCP1 every 4th rising edge; when RB0 goes high the program turns CCP1 off and on again
+    // (`clrf CCP1CON`, `movlw 6`, `movwf CCP1CON`), which clears the prescaler (8.1.4).
+    const PORTB: u16 = 0x06;
+    const BTFSS_RB0: u16 = 0x1C00 | PORTB;
+    let words = [
+        movlw(0x01), movwf(0x10), movlw(0x06), movwf(0x17), // TMR1 on; CCP1 every 4th rising edge
+        BTFSS_RB0, goto(4),                                 // wait for RB0
+        clrf(0x17), movlw(0x06), movwf(0x17), goto(9),      // CCP1 off and on again; spin
+    ];
+    let mut b = board(&words, CONFIG_WDT_OFF);
+    pulse_rc2(&mut b, 3, false);
+    b.run_until(1_000).unwrap();
+    b.set_pin(Port::B, 0, true).unwrap();
+    b.run_until(1_020).unwrap();
+    assert_eq!(b.cpu().pc, 9, "the program has rewritten CCP1CON");
+    // Three more edges after the restart: 6 in all, but only 3 since the prescaler cleared.
+    let mut later = Vec::new();
+    for k in 11..=14 {
+        b.run_until(k * 100).unwrap();
+        let t = tmr1(&b);
+        b.set_pin(Port::C, 2, true).unwrap();
+        later.push((t, b.io().ccp[0].ccpr()));
+        b.run_until(k * 100 + 50).unwrap();
+        b.set_pin(Port::C, 2, false).unwrap();
+    }
+    assert_eq!(later[..3].iter().map(|&(_, c)| c).collect::<Vec<_>>(), [0, 0, 0], "no capture at edges 4..6");
+    assert_eq!(later[3].1, later[3].0, "the 4th edge after the restart captures");
+}

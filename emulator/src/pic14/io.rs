@@ -9,15 +9,15 @@
 //!
 //! Modelled: the ports, TMR0 with its prescaler, TMR1 (internal clock), TMR2 with PR2 and its
 //! postscaler, the watchdog, the USART (asynchronous), the data EEPROM, the analog / digital pin
-//! selection of ADCON1, the A/D converter, CCP1 / CCP2 in PWM and compare modes. CCP capture, the SSP
-//! and the parallel slave port are not yet: their registers hold what is written and
-//! nothing counts, converts or raises a flag.
+//! selection of ADCON1, the A/D converter, CCP1 / CCP2 in PWM, compare and capture modes. The SSP and
+//! the parallel slave port are not yet: their registers hold what is written and nothing counts,
+//! converts or raises a flag.
 
 use crate::pic14::bus::Bus;
 use crate::pic14::peripherals::adc::Adc;
 use crate::pic14::peripherals::ccp::{Ccp, ccpcon};
 use crate::pic14::peripherals::eeprom::Eeprom;
-use crate::pic14::peripherals::gpio::{Gpio, Port};
+use crate::pic14::peripherals::gpio::{Gpio, Port, PortState};
 use crate::pic14::peripherals::timer0::Timer0;
 use crate::pic14::peripherals::timer1::Timer1;
 use crate::pic14::peripherals::timer2::Timer2;
@@ -354,8 +354,34 @@ impl Io {
         }
     }
 
+    /// Changes a port through `f` at `cycle`; on PORTC, an edge of RC2 / RC1 is an event for a CCP in
+    /// capture mode.
+    fn update_port(&mut self, port: Port, cycle: u64, f: impl FnOnce(&mut PortState)) {
+        let before = self.gpio.read(port);
+        self.gpio.update(port, cycle, f);
+        if port == Port::C {
+            self.port_c_edges(before, cycle);
+        }
+    }
+
+    /// PORTC's levels were `before` until `cycle`: captures on the edges of the CCP pins.
+    fn port_c_edges(&mut self, before: u8, cycle: u64) {
+        let after = self.gpio.read(Port::C);
+        for (i, pin) in [(0, CCP1_PIN), (1, CCP2_PIN)] {
+            if (before ^ after) & pin != 0 && self.ccp[i].capture_edge(after & pin != 0) {
+                self.ccp[i].capture(self.timer1.read(cycle));
+                if i == 0 {
+                    self.pir1 |= pir1::CCP1IF;
+                } else {
+                    self.pir2 |= pir2::CCP2IF;
+                }
+                self.update_lines(cycle);
+            }
+        }
+    }
+
     fn set_ccp_pin(&mut self, pin: u8, high: bool, cycle: u64) {
-        self.gpio.update(Port::C, cycle, |s| {
+        self.update_port(Port::C, cycle, |s| {
             s.peripheral_level = if high { s.peripheral_level | pin } else { s.peripheral_level & !pin };
         });
     }
@@ -365,9 +391,10 @@ impl Io {
         let (slot, pin) = if i == 0 { (SLOT_CCP1, CCP1_PIN) } else { (SLOT_CCP2, CCP2_PIN) };
         let was = self.ccp[i].drives_pin();
         self.ccp[i].con = value & ccpcon::IMPLEMENTED;
+        self.ccp[i].mode_written();
         let drives = self.ccp[i].drives_pin();
         if drives != was {
-            self.gpio.update(Port::C, cycle, |s| {
+            self.update_port(Port::C, cycle, |s| {
                 s.peripheral = if drives { s.peripheral | pin } else { s.peripheral & !pin };
                 s.peripheral_level &= !pin;
             });
@@ -530,6 +557,9 @@ impl Io {
             None => s.driven &= !(1 << bit),
         });
         let after = self.gpio.read(port);
+        if port == Port::C {
+            self.port_c_edges(before, cycle);
+        }
         if port == Port::B {
             let tris = self.gpio.ports[Port::B.index()].tris;
             let rising = self.timer0.option & option::INTEDG != 0;
@@ -619,7 +649,7 @@ impl Bus for Io {
             CCP2CON => self.write_ccpcon(1, value, cycle),
             PORTA | PORTB | PORTC | PORTD | PORTE => {
                 let port = Port::ALL[usize::from(c - PORTA)];
-                self.gpio.update(port, cycle, |s| s.latch = value);
+                self.update_port(port, cycle, |s| s.latch = value);
             }
             INTCON => {
                 self.intcon = value;
@@ -651,7 +681,7 @@ impl Bus for Io {
             }
             TRISA | TRISB | TRISC | TRISD => {
                 let port = Port::ALL[usize::from(c - TRISA)];
-                self.gpio.update(port, cycle, |s| s.tris = value);
+                self.update_port(port, cycle, |s| s.tris = value);
             }
             TRISE => {
                 self.trise_high = value & TRISE_WRITABLE & !Port::E.mask();

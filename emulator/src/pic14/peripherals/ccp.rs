@@ -8,8 +8,18 @@
 //!
 //! Compare mode (8.2): when TMR1 matches CCPRxH:CCPRxL, CCPxIF is set and the pin is driven high
 //! (mode 1000), low (1001), left alone (1010), or TMR1 is reset by the special event trigger (1011; CCP2's
-//! also starts an A/D conversion when the converter is on). Capture mode is not modelled (its
-//! registers hold what is written).
+//! also starts an A/D conversion when the converter is on).
+//!
+//! Capture mode (8.1): "CCPR1H:CCPR1L captures the 16-bit value of the TMR1 register when an event
+//! occurs on pin RC2/CCP1. An event is defined as: every falling edge, every rising edge, every 4th
+//! rising edge, every 16th rising edge" (modes 0100..0111), and "when a capture is made, the interrupt
+//! request flag bit CCP1IF is set"; a second capture before CCPR1 is read overwrites the first. The pin
+//! is sampled as the port reads it, so with TRISC set to output a port write is an edge too ("a write to
+//! the port can cause a capture condition", 8.1.1). The prescaler is modelled as the 4-bit edge counter
+//! it is: cleared "whenever the CCP module is turned off, or the CCP module is not in Capture mode" and
+//! by any reset, not cleared when one prescaler setting is switched to another (8.1.4: "the first
+//! capture may be from a non-zero prescaler"); every 4th edge is a carry out of its bit 1, every 16th a
+//! carry out of bit 3.
 
 /// CCPxCON bits (register 8-1).
 pub mod ccpcon {
@@ -32,7 +42,22 @@ pub struct Ccp {
     pub ccprl: u8,
     /// CCPRxH (the latched duty in PWM mode; read-only there).
     pub ccprh: u8,
+    /// The capture prescaler's edge counter (4 bits).
+    pub prescaler: u8,
 }
+
+/// Capture on every falling edge.
+pub const CAPTURE_FALLING: u8 = 0b0100;
+/// Capture on every rising edge.
+pub const CAPTURE_RISING: u8 = 0b0101;
+/// Capture on every 4th rising edge.
+pub const CAPTURE_RISING_4: u8 = 0b0110;
+/// Capture on every 16th rising edge.
+pub const CAPTURE_RISING_16: u8 = 0b0111;
+/// The capture prescaler's counter is 4 bits wide.
+const PRESCALER_MASK: u8 = 0x0F;
+/// The counter's bits below the carry that makes every 4th edge a capture.
+const EVERY_4TH: u8 = 0x03;
 
 impl Ccp {
     /// In PWM mode.
@@ -45,6 +70,38 @@ impl Ccp {
     pub fn compare_mode(&self) -> Option<u8> {
         let m = self.con & ccpcon::MODE_MASK;
         (0b1000..=0b1011).contains(&m).then_some(m)
+    }
+
+    /// The capture mode ([`CAPTURE_FALLING`] .. [`CAPTURE_RISING_16`]), if in one.
+    pub fn capture_mode(&self) -> Option<u8> {
+        let m = self.con & ccpcon::MODE_MASK;
+        (CAPTURE_FALLING..=CAPTURE_RISING_16).contains(&m).then_some(m)
+    }
+
+    /// CCPxCON was written: leaving capture mode (or turning the module off) clears the prescaler.
+    pub fn mode_written(&mut self) {
+        if self.capture_mode().is_none() {
+            self.prescaler = 0;
+        }
+    }
+
+    /// An edge of the module's pin (`rising` or falling): whether it makes a capture, counting it in
+    /// the prescaler when the mode counts rising edges.
+    pub fn capture_edge(&mut self, rising: bool) -> bool {
+        match self.capture_mode() {
+            Some(CAPTURE_FALLING) => !rising,
+            Some(CAPTURE_RISING) => rising,
+            Some(mode) if rising => {
+                self.prescaler = (self.prescaler + 1) & PRESCALER_MASK;
+                if mode == CAPTURE_RISING_4 { self.prescaler & EVERY_4TH == 0 } else { self.prescaler == 0 }
+            }
+            _ => false,
+        }
+    }
+
+    /// A capture: CCPRxH:CCPRxL take TMR1's count.
+    pub fn capture(&mut self, tmr1: u16) {
+        [self.ccprl, self.ccprh] = tmr1.to_le_bytes();
     }
 
     /// CCPRxH:CCPRxL.
