@@ -340,3 +340,74 @@ fn ccp2_captures_on_rc1_and_leaving_capture_mode_clears_the_prescaler() {
     assert_eq!(later[..3].iter().map(|&(_, c)| c).collect::<Vec<_>>(), [0, 0, 0], "no capture at edges 4..6");
     assert_eq!(later[3].1, later[3].0, "the 4th edge after the restart captures");
 }
+
+const fn movf_w(f: u16) -> u16 {
+    0x0800 | (f & 0x7F)
+}
+const fn incf_f(f: u16) -> u16 {
+    0x0A80 | (f & 0x7F)
+}
+const fn btfss(f: u16, b: u16) -> u16 {
+    0x1C00 | (b << 7) | (f & 0x7F)
+}
+const RCSTA: u16 = 0x18;
+const RCREG: u16 = 0x1A;
+const PIR1: u16 = 0x0C;
+const FSR: u16 = 0x04;
+const INDF: u16 = 0x00;
+/// 19200 baud at 4 MHz (SPBRG 12, BRGH 1): 52 cycles a bit, 520 a frame.
+const FRAME: u64 = 520;
+
+/// USART at 19200 baud receiving (SPBRG 12, BRGH 1, RCSTA = SPEN | CREN), FSR = 0x40: words 0..=9.
+const USART_SETUP: [u16; 10] =
+    [bsf(STATUS, RP0), movlw(12), movwf(0x99), movlw(0x04), movwf(0x98), bcf(STATUS, RP0), movlw(0x90), movwf(RCSTA), movlw(0x40), movwf(FSR)];
+
+/// From word `at`: wait for RCIF, store RCSTA then RCREG at FSR (two bytes a byte received), forever.
+fn receive_loop(at: u16) -> [u16; 9] {
+    [btfss(PIR1, 5), goto(at), movf_w(RCSTA), movwf(INDF), incf_f(FSR), movf_w(RCREG), movwf(INDF), incf_f(FSR), goto(at)]
+}
+
+#[test]
+fn usart_ferr_is_buffered_with_its_byte_and_read_before_rcreg() {
+    let mut words = USART_SETUP.to_vec();
+    words.extend(receive_loop(10));
+    let mut b = board(&words, CONFIG_WDT_OFF);
+    b.run_until(20).unwrap();
+    b.push_uart_input(b"a");
+    b.push_uart_framing_error(b'b');
+    b.push_uart_input(b"c");
+    b.run_for(3 * FRAME + 100).unwrap();
+    let got: Vec<u8> = (0x40..0x46).map(|a| b.register(a)).collect();
+    // RCSTA as read before each RCREG: FERR (bit 2) only while the bad byte is at the head.
+    assert_eq!(got, [0x90, b'a', 0x94, b'b', 0x90, b'c']);
+    assert_eq!(b.register(RCSTA) & 0x04, 0, "FERR clears once the bad byte is read");
+    assert_eq!(b.uart_dropped(), (0, 0, 0));
+}
+
+#[test]
+fn usart_overrun_keeps_the_fifo_inhibits_reception_until_cren_is_cleared() {
+    // Wait for RB0, then: RCSTA, RCREG, RCREG, RCSTA stored at FSR; CREN cleared and set; RCSTA stored;
+    // then the receive loop.
+    const PORTB: u16 = 0x06;
+    let mut words = USART_SETUP.to_vec();
+    words.extend([btfss(PORTB, 0), goto(10)]);
+    for f in [RCSTA, RCREG, RCREG, RCSTA] {
+        words.extend([movf_w(f), movwf(INDF), incf_f(FSR)]);
+    }
+    words.extend([bcf(RCSTA, 4), bsf(RCSTA, 4), movf_w(RCSTA), movwf(INDF), incf_f(FSR)]);
+    let at = words.len() as u16;
+    words.extend(receive_loop(at));
+    let mut b = board(&words, CONFIG_WDT_OFF);
+    b.run_until(20).unwrap();
+    b.push_uart_input(b"abc");
+    b.run_for(3 * FRAME + 100).unwrap();
+    assert_eq!(b.register(RCSTA), 0x92, "OERR on the 3rd byte");
+    assert_eq!(b.uart_dropped().2, 1, "the 3rd byte is lost");
+    b.set_pin(Port::B, 0, true).unwrap();
+    b.run_for(100).unwrap();
+    b.push_uart_input(b"d");
+    b.run_for(FRAME + 100).unwrap();
+    let got: Vec<u8> = (0x40..0x48).map(|a| b.register(a)).collect();
+    // OERR with both FIFO bytes readable; clearing CREN clears OERR; then reception goes on.
+    assert_eq!(got, [0x92, b'a', b'b', 0x92, 0x90, 0x90, b'd', 0]);
+}

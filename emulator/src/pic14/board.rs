@@ -207,6 +207,12 @@ impl Pic16f877 {
         self.io.push_uart_input(bytes, self.cpu.cycles);
     }
 
+    /// Send one byte, after any already pushed, whose stop bit is 0: it is received (RCIF) with
+    /// RCSTA.FERR reading 1 while it is the byte RCREG gives next (datasheet 10.2.2).
+    pub fn push_uart_framing_error(&mut self, byte: u8) {
+        self.io.push_uart_framing_error(byte, self.cpu.cycles);
+    }
+
     /// Bytes pushed that the receiver has not yet taken off the line.
     pub fn uart_input_pending(&self) -> usize {
         self.io.usart.input_pending()

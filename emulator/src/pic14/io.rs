@@ -545,6 +545,12 @@ impl Io {
         self.sync_usart(cycle);
     }
 
+    /// Queue one UART byte with a bad stop bit (a framing error) at `cycle`.
+    pub fn push_uart_framing_error(&mut self, byte: u8, cycle: u64) {
+        self.usart.push_framing_error(byte, cycle);
+        self.sync_usart(cycle);
+    }
+
     /// Drive (or release, `None`) a pin from outside at `cycle`. RB0/INT edges of the OPTION_REG.INTEDG
     /// polarity set INTF; a change of an input among RB7..RB4 sets RBIF.
     pub fn drive_pin(&mut self, port: Port, bit: u8, level: Option<bool>, cycle: u64) {

@@ -15,8 +15,12 @@
 //!
 //! Receive: bytes pushed from outside arrive back to back at the firmware's own baud while SPEN and
 //! CREN are set, into the two-deep receive FIFO (RCIF while it is not empty). A byte that arrives with
-//! the FIFO full sets OERR and is lost, and reception stops until CREN is cleared (10.2.2). Bytes
-//! always arrive at the firmware's baud, so FERR stays 0 (no framing errors are injected).
+//! the FIFO full sets OERR and is lost, and reception stops until CREN is cleared (10.2.2; the two bytes
+//! in the FIFO stay readable). Bytes arrive at the firmware's baud; a byte pushed with
+//! [`Usart::push_framing_error`] has its stop bit at 0: "the framing error bit FERR is set if a stop bit
+//! is detected as clear. Bit FERR and the 9th receive bit are buffered the same way as the receive data.
+//! Reading the RCREG will load bits RX9D and FERR with new values" (10.2.2), so FERR reads 1 while that
+//! byte is the one RCREG gives next.
 
 use std::collections::VecDeque;
 
@@ -74,8 +78,10 @@ pub struct Usart {
     brg_origin: u64,
     /// The cycle the line is free again (the end of the last frame's stop bit).
     line_free: u64,
-    rx_fifo: VecDeque<u8>,
-    input: VecDeque<u8>,
+    /// Received bytes with their framing error bit.
+    rx_fifo: VecDeque<(u8, bool)>,
+    /// Bytes from outside, each with whether its stop bit is bad.
+    input: VecDeque<(u8, bool)>,
     output: VecDeque<(u64, u8)>,
     /// The cycle the next input byte finishes arriving, while one is on the line.
     rx_due: Option<u64>,
@@ -118,6 +124,12 @@ impl Usart {
         self.tsr = None;
         self.rx_fifo.clear();
         self.rx_due = None;
+    }
+
+    /// RCSTA.FERR follows the byte at the head of the receive FIFO.
+    fn sync_ferr(&mut self) {
+        let ferr = self.rx_fifo.front().is_some_and(|&(_, bad)| bad);
+        self.rcsta = if ferr { self.rcsta | rcsta::FERR } else { self.rcsta & !rcsta::FERR };
     }
 
     /// SPBRG written at `cycle`: the BRG restarts.
@@ -232,7 +244,9 @@ impl Usart {
 
     /// RCREG read: the oldest received byte (0 when empty).
     pub fn read_rcreg(&mut self) -> u8 {
-        self.rx_fifo.pop_front().unwrap_or(0)
+        let byte = self.rx_fifo.pop_front().map_or(0, |(b, _)| b);
+        self.sync_ferr();
+        byte
     }
 
     fn receiving(&self) -> bool {
@@ -261,6 +275,7 @@ impl Usart {
                 self.overruns += 1;
             } else {
                 self.rx_fifo.push_back(b);
+                self.sync_ferr();
             }
         }
         self.arm_rx(cycle);
@@ -269,13 +284,23 @@ impl Usart {
     /// Queue bytes from outside at `cycle`.
     pub fn push_input(&mut self, bytes: &[u8], cycle: u64) {
         for &b in bytes {
-            if self.input.len() == QUEUE_CAPACITY {
-                self.input_dropped += 1;
-            } else {
-                self.input.push_back(b);
-            }
+            self.queue_input(b, false);
         }
         self.arm_rx(cycle);
+    }
+
+    /// Queue one byte from outside at `cycle` whose stop bit is 0 (a framing error).
+    pub fn push_framing_error(&mut self, byte: u8, cycle: u64) {
+        self.queue_input(byte, true);
+        self.arm_rx(cycle);
+    }
+
+    fn queue_input(&mut self, byte: u8, bad_stop: bool) {
+        if self.input.len() == QUEUE_CAPACITY {
+            self.input_dropped += 1;
+        } else {
+            self.input.push_back((byte, bad_stop));
+        }
     }
 
     /// Input bytes not yet received.
