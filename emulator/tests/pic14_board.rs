@@ -411,3 +411,18 @@ fn usart_overrun_keeps_the_fifo_inhibits_reception_until_cren_is_cleared() {
     // OERR with both FIFO bytes readable; clearing CREN clears OERR; then reception goes on.
     assert_eq!(got, [0x92, b'a', b'b', 0x92, 0x90, 0x90, b'd', 0]);
 }
+
+#[test]
+fn a_program_memory_read_fills_eedath_eedata_and_ignores_the_next_two_instructions() {
+    // Bank 2: EEADR = 10 (EEADRH stays 0); bank 3: EEPGD, RD; then two INCFs the read makes the core
+    // ignore (datasheet 4.5), one it runs, and a spin; the word at 10 is data.
+    let words = [
+        bsf(STATUS, 6), movlw(10), movwf(0x10D), bsf(STATUS, RP0), bsf(0x18C, 7), bsf(0x18C, 0),
+        incf_f(0x70), incf_f(0x70), incf_f(0x71), goto(9), 0x1234,
+    ];
+    let mut b = board(&words, CONFIG_WDT_OFF);
+    assert_eq!(b.run_until_pc(9, 100).unwrap(), RunStop::PcReached);
+    assert_eq!((b.register(0x10C), b.register(0x10E)), (0x34, 0x12), "EEDATA, EEDATH");
+    assert_eq!((b.register(0x70), b.register(0x71)), (0, 1), "the two instructions after RD are ignored");
+    assert_eq!(b.cycles(), 9, "6 instructions, 2 ignored cycles, 1 instruction");
+}

@@ -13,7 +13,7 @@
 
 use crate::EmuError;
 use crate::pic14::bus::Bus;
-use crate::pic14::cpu::{Cpu, CpuState, NO_BREAK, StackReport, Stop};
+use crate::pic14::cpu::{Cpu, CpuState, NO_BREAK, PC_MASK, StackReport, Stop};
 use crate::pic14::io::Io;
 use crate::pic14::peripherals::eeprom::EEPROM_SIZE;
 use crate::pic14::peripherals::gpio::{PinChange, Port};
@@ -21,6 +21,8 @@ use crate::pic14::regs::config;
 
 /// The clock of the Alice robot's PIC16F877: 4 MHz, 1 instruction cycle per microsecond.
 pub const DEFAULT_CLOCK_HZ: u64 = 4_000_000;
+/// Instructions a program-memory read makes the core ignore after the one that sets EECON1.RD.
+const PROGRAM_READ_IGNORED: u16 = 2;
 
 /// Why a run returned.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -100,6 +102,10 @@ impl Pic16f877 {
     pub fn run_until(&mut self, limit: u64) -> Result<RunStop, EmuError> {
         loop {
             self.io.service(self.cpu.cycles);
+            if let Some(addr) = self.io.eeprom.take_program_read() {
+                self.read_program_word(addr);
+                continue;
+            }
             if self.io.take_watchdog(self.cpu.cycles) {
                 if self.cpu.state == CpuState::Sleeping {
                     self.cpu.watchdog_wake();
@@ -131,6 +137,16 @@ impl Pic16f877 {
                 Stop::Deadline | Stop::Sleeping | Stop::Stepped => {}
             }
         }
+    }
+
+    /// EECON1.RD with EEPGD asked for the program-memory word at `addr`: it lands in EEDATH:EEDATA, and
+    /// the two instructions after the one that set RD are ignored ("the microcontroller will use the next
+    /// two instruction cycles to read the data", datasheet 4.5), one cycle each.
+    fn read_program_word(&mut self, addr: u16) {
+        let word = self.cpu.flash_word(addr);
+        self.io.eeprom.program_word_read(word);
+        self.cpu.pc = self.cpu.pc.wrapping_add(PROGRAM_READ_IGNORED) & PC_MASK;
+        self.cpu.cycles += u64::from(PROGRAM_READ_IGNORED);
     }
 
     /// As [`Pic16f877::run_until`], but stop when the PC reaches `pc` (a word address, for example a

@@ -50,8 +50,11 @@ const SLOT_CCP2: usize = 9;
 const SLOT_CMP1: usize = 10;
 /// Scheduler slot: CCP2's compare match.
 const SLOT_CMP2: usize = 11;
+/// Scheduler slot: a program-memory read (EECON1.RD with EEPGD) ends the core's batch, so the board
+/// performs it before the next instruction.
+const SLOT_PGM_READ: usize = 12;
 /// Number of slots.
-const SLOTS: usize = 12;
+const SLOTS: usize = 13;
 /// CCP1's pin, RC2.
 const CCP1_PIN: u8 = 1 << 2;
 /// CCP2's pin, RC1.
@@ -722,12 +725,17 @@ impl Bus for Io {
             EEADR => self.eeprom.eeadr = value,
             EEDATH => self.eeprom.eedath = value & 0x3F,
             EEADRH => self.eeprom.eeadrh = value & 0x1F,
-            EECON1 if self.eeprom.write_eecon1(value) => {
-                let t = self.instruction_hz * crate::pic14::peripherals::eeprom::WRITE_TIME_US / 1_000_000;
-                self.sched.schedule(SLOT_EE, cycle + t.max(1));
+            EECON1 => {
+                if self.eeprom.write_eecon1(value) {
+                    let t = self.instruction_hz * crate::pic14::peripherals::eeprom::WRITE_TIME_US / 1_000_000;
+                    self.sched.schedule(SLOT_EE, cycle + t.max(1));
+                }
+                if self.eeprom.program_read_pending() {
+                    // The instruction writing EECON1 ends at `cycle + 1`: stop there.
+                    self.sched.schedule(SLOT_PGM_READ, cycle + 1);
+                }
                 self.refresh_deadline();
             }
-            EECON1 => {}
             EECON2 => self.eeprom.write_eecon2(value),
             _ if Self::plain_register(c) => self.plain[usize::from(c)] = value,
             _ => {}

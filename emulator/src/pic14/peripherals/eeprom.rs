@@ -3,8 +3,14 @@
 //! A read (EECON1.RD with EEPGD clear) puts the byte in EEDATA at once ("the data is available in the
 //! very next instruction cycle"). A write needs the unlock sequence, 0x55 then 0xAA written to EECON2,
 //! immediately followed by setting WR with WREN set (Example 4-2); anything else in between cancels it.
-//! The write takes TWRITE (parameter D122: 4 ms typical), then WR clears and EEIF is set. Program-memory
-//! access (EEPGD set) is not modelled: such reads return 0 and writes are refused (WRERR stays clear).
+//! The write takes TWRITE (parameter D122: 4 ms typical), then WR clears and EEIF is set.
+//!
+//! Program-memory reads (4.5): with EEPGD set, RD reads the 14-bit word at EEADRH:EEADR into
+//! EEDATH:EEDATA; "the microcontroller will use the next two instruction cycles to read the data. This
+//! causes these two instructions immediately following the BSF EECON1,RD instruction to be ignored". The
+//! word lives in the core, so the module only records the request ([`Eeprom::take_program_read`]) and
+//! the board performs it (and skips the two instructions) before the next instruction runs.
+//! Program-memory writes (EEPGD with WR) are refused (WRERR stays clear).
 
 /// EEPROM size in bytes.
 pub const EEPROM_SIZE: usize = 256;
@@ -48,15 +54,17 @@ pub struct Eeprom {
     pub eeadr: u8,
     /// EEDATA.
     pub eedata: u8,
-    /// EEADRH (program-memory address high byte; kept but unused).
+    /// EEADRH (program-memory address high byte, 5 bits).
     pub eeadrh: u8,
-    /// EEDATH (kept but unused).
+    /// EEDATH (program-memory data high byte, 6 bits).
     pub eedath: u8,
     /// EECON1 without RD (which always reads 0 after the read).
     pub eecon1: u8,
     unlock: Unlock,
     /// A write in progress: (address, byte).
     pending: Option<(u8, u8)>,
+    /// A program-memory read asked for: the 13-bit word address.
+    program_read: Option<u16>,
     /// Writes completed.
     pub writes: u64,
     /// WR set without a valid unlock sequence (or without WREN): ignored, as on the chip.
@@ -74,6 +82,7 @@ impl Default for Eeprom {
             eecon1: 0,
             unlock: Unlock::Locked,
             pending: None,
+            program_read: None,
             writes: 0,
             refused_writes: 0,
         }
@@ -86,6 +95,22 @@ impl Eeprom {
         self.eecon1 = 0;
         self.unlock = Unlock::Locked;
         self.pending = None;
+        self.program_read = None;
+    }
+
+    /// The program-memory read RD with EEPGD asked for, if any (taken once): EEADRH:EEADR.
+    pub fn take_program_read(&mut self) -> Option<u16> {
+        self.program_read.take()
+    }
+
+    /// Whether a program-memory read waits for the board.
+    pub fn program_read_pending(&self) -> bool {
+        self.program_read.is_some()
+    }
+
+    /// The board read `word` for the pending program-memory read: EEDATH gets its upper 6 bits.
+    pub fn program_word_read(&mut self, word: u16) {
+        [self.eedata, self.eedath] = (word & 0x3FFF).to_le_bytes();
     }
 
     /// EECON2 written: advances the unlock sequence.
@@ -113,7 +138,11 @@ impl Eeprom {
         let keep = self.eecon1 & eecon1::WR;
         self.eecon1 = (value & (eecon1::WREN | eecon1::WRERR | eecon1::EEPGD)) | keep;
         if value & eecon1::RD != 0 {
-            self.eedata = if value & eecon1::EEPGD == 0 { self.data[usize::from(self.eeadr)] } else { 0 };
+            if value & eecon1::EEPGD == 0 {
+                self.eedata = self.data[usize::from(self.eeadr)];
+            } else {
+                self.program_read = Some((u16::from(self.eeadrh) << 8) | u16::from(self.eeadr));
+            }
         }
         if value & eecon1::WR != 0 && keep == 0 {
             if unlocked && value & eecon1::WREN != 0 && value & eecon1::EEPGD == 0 {
