@@ -281,3 +281,63 @@ fn realtime_is_speed_one_and_the_pty_flags_need_their_partners() {
         assert!(help.contains(flag), "help lacks {flag}");
     }
 }
+
+fn pic_corpus(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../emulator/tests/pic_corpus").join(name)
+}
+
+/// With neither listing nor map beside the image, --until-symbol reads gpsim's .cod file.
+#[test]
+fn pic16f877_until_symbol_falls_back_to_the_cod_file() {
+    let dir = tmp("cod-only");
+    std::fs::create_dir_all(&dir).unwrap();
+    for ext in ["hex", "cod"] {
+        std::fs::copy(pic_corpus(&format!("usart.{ext}")), dir.join(format!("usart.{ext}"))).unwrap();
+    }
+    let hex = dir.join("usart.hex");
+    let out = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "done", "--bench"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.stdout, b"Hi PIC\r\n");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("4167 instruction cycles"));
+    let bad = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "nope"]);
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(!bad.status.success() && err.contains("no label named nope") && err.contains("usart.cod"), "{err}");
+    std::fs::remove_file(dir.join("usart.cod")).unwrap();
+    let none = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "done"]);
+    assert!(!none.status.success());
+    assert!(String::from_utf8_lossy(&none.stderr).contains(".map or .cod"), "{}", String::from_utf8_lossy(&none.stderr));
+}
+
+/// The PIC16F877's JSON dump at `done` holds what gpsim reached there: the corpus's `.expect` files are
+/// gpsim's final states (cycles, W, STATUS, FSR, PCLATH, the 368 RAM bytes).
+#[test]
+fn pic16f877_json_dump_agrees_with_gpsims_final_state() {
+    for name in ["pgmread", "indirect", "capture"] {
+        let hex = pic_corpus(&format!("{name}.hex"));
+        let dump = tmp(&format!("{name}-pic.json"));
+        let out = tether(&[
+            "--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "done",
+            "--json", dump.to_str().unwrap(), "--dump-memory",
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v = json(&dump);
+        let expect = std::fs::read_to_string(pic_corpus(&format!("{name}.expect"))).unwrap();
+        let mut ram = String::new();
+        for line in expect.lines() {
+            let mut parts = line.split_whitespace();
+            match (parts.next(), parts.next()) {
+                (Some("cycles"), Some(n)) => assert_eq!(v["cycles"].as_u64(), n.parse().ok(), "{name} cycles"),
+                (Some(k @ ("w" | "status" | "fsr" | "pclath")), Some(x)) => {
+                    assert_eq!(v[k].as_u64(), u64::from_str_radix(x, 16).ok(), "{name} {k}")
+                }
+                (Some("ram"), Some(_)) => parts.for_each(|b| ram.push_str(b)),
+                _ => {}
+            }
+        }
+        assert_eq!(v["stop"], "symbol");
+        assert_eq!(v["ram"].as_str(), Some(ram.as_str()), "{name} RAM");
+        assert_eq!(v["ram_sha256"].as_str().map(str::len), Some(64));
+        assert_eq!(v["eeprom"].as_str().map(str::len), Some(512), "256 EEPROM bytes");
+        assert_eq!(v["stack"].as_array().map(Vec::len), Some(0), "{name} returns from all its calls");
+    }
+}

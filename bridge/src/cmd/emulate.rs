@@ -23,7 +23,7 @@ mod pty;
 #[derive(Debug, clap::Args)]
 pub struct Cmd {
     /// The microcontroller: atmega328p, or pic16f877 (Intel HEX from gpasm / gplink; --until-symbol reads
-    /// the gpasm listing or gplink map beside the image; no --pty or --json yet).
+    /// the gpasm listing, the gplink map or gpsim's .cod file beside the image).
     #[arg(long, default_value = "atmega328p")]
     mcu: String,
     /// The firmware image: an ELF file from avr-gcc (symbols kept) or Intel HEX.
@@ -60,7 +60,8 @@ pub struct Cmd {
     #[arg(long, value_name = "CH=VOLTS", value_parser = parse_adc)]
     adc: Vec<(u8, f64)>,
     /// Write a JSON dump at the end (cycles, pc, sp, sreg, r0..r31, SHA-256 of SRAM and EEPROM) to PATH,
-    /// or to stderr for "-". Its format is the simavr oracle's, line for line.
+    /// or to stderr for "-". Its format is the simavr oracle's, line for line. On the pic16f877: cycles,
+    /// pc, w, status, fsr, pclath, the hardware stack, SHA-256 of the 368 RAM bytes and the EEPROM.
     #[arg(long, value_name = "PATH")]
     json: Option<String>,
     /// With --json: also write SRAM and EEPROM contents as hex.
@@ -122,14 +123,8 @@ impl Cmd {
 
         let started = Instant::now();
         let outcome = if self.pty {
-            let opts = pty::Options {
-                limit: self.limit(),
-                stop_pc,
-                clock: self.clock(),
-                speed: if self.realtime { 1.0 } else { self.speed },
-                reset_on_open: !self.no_reset_on_open,
-            };
-            pty::run(&mut board, &opts)
+            let limit = self.limit();
+            pty::run(&mut board, &self.pty_options(), |b| step_chunk(b, limit, stop_pc))
         } else {
             run_stdio(&mut board, self.limit(), stop_pc)
         };
@@ -154,6 +149,10 @@ impl Cmd {
             Some(f) => e.context(format!("emulator stopped in {}", f.name)),
             None => e,
         })
+    }
+
+    fn pty_options(&self) -> pty::Options {
+        pty::Options { speed: if self.realtime { 1.0 } else { self.speed }, reset_on_open: !self.no_reset_on_open }
     }
 
     fn clock(&self) -> u64 {
@@ -245,6 +244,8 @@ pub(crate) enum End {
     MaxCycles,
     /// The PC reached --until-symbol.
     Symbol,
+    /// The PIC16F877 sleeps with nothing left to wake it.
+    Asleep,
 }
 
 /// Run up to one chunk; `Some(end)` when the run is over. BREAK and watchdog resets do not end it: the

@@ -117,6 +117,41 @@ pub fn parse_map_symbols(text: &str) -> Vec<(String, u32)> {
         .collect()
 }
 
+/// Bytes in a block of a `.cod` file (ByteCraft's format, which gpasm and gplink write for gpsim).
+const COD_BLOCK: usize = 512;
+/// Offset in the directory block (block 0) of the long symbol table's first and last block numbers
+/// (two little-endian u16; gputils' `COD_DIR_LSYMTAB`).
+const COD_DIR_LSYMTAB: usize = 462;
+/// Bytes of a long symbol entry besides its name: the length byte, a 16-bit type, a 32-bit value.
+const COD_LSYM_OVERHEAD: usize = 7;
+
+/// The symbols of a gpsim `.cod` file's long symbol table (name, value), in file order: what gpasm and
+/// gplink write next to the image, labels (program addresses) and constants alike. Each entry is a
+/// length byte, the name, a 16-bit type (little-endian) and a 32-bit value (big-endian); a block ends at
+/// a zero length byte or where the next entry would not fit. A file that is too short, or whose
+/// directory names blocks it does not have, gives what it holds (possibly nothing): never a panic.
+pub fn parse_cod_symbols(bytes: &[u8]) -> Vec<(String, u32)> {
+    let read_u16 = |at: usize| bytes.get(at..at + 2).map(|b| usize::from(u16::from_le_bytes([b[0], b[1]])));
+    let (Some(first), Some(last)) = (read_u16(COD_DIR_LSYMTAB), read_u16(COD_DIR_LSYMTAB + 2)) else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    // Block 0 is the directory: a table starting there is no table.
+    for block in first.max(1)..=last {
+        let Some(data) = bytes.get(block * COD_BLOCK..(block + 1) * COD_BLOCK) else { break };
+        let mut at = 0;
+        while let Some(&len) = data.get(at) {
+            let len = usize::from(len);
+            let Some(entry) = data.get(at..at + len + COD_LSYM_OVERHEAD).filter(|_| len > 0) else { break };
+            let name = String::from_utf8_lossy(&entry[1..=len]).into_owned();
+            let v = &entry[len + 3..len + 7];
+            out.push((name, u32::from_be_bytes([v[0], v[1], v[2], v[3]])));
+            at += len + COD_LSYM_OVERHEAD;
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -144,6 +179,28 @@ mod tests {
         let lst = "x\nSYMBOL TABLE\n  LABEL    VALUE\n\nADCON0   0000001F\ndone     00000008\n";
         let syms = parse_listing_symbols(lst);
         assert!(syms.contains(&("done".to_string(), 8)));
+    }
+
+    #[test]
+    fn cod_symbols_from_gpasm_and_bad_files() {
+        // gpasm 1.4.0's .cod of a corpus program: `done` is at 0x32 (its listing agrees), `rec1` at 0x33.
+        let cod = include_bytes!("../../tests/pic_corpus/capture.cod");
+        let syms = parse_cod_symbols(cod);
+        assert!(syms.contains(&("done".to_string(), 0x32)));
+        assert!(syms.contains(&("rec1".to_string(), 0x33)));
+        assert!(syms.contains(&("CCP1CON".to_string(), 0x17)));
+        let lst = include_str!("../../tests/pic_corpus/capture.lst");
+        for (name, value) in parse_listing_symbols(lst) {
+            assert!(syms.contains(&(name.clone(), value)), "{name} {value:#x} of the listing");
+        }
+        // Truncated anywhere, or with the directory pointing past the end or at itself: no panic.
+        for n in (0..cod.len()).step_by(37) {
+            let _ = parse_cod_symbols(&cod[..n]);
+        }
+        let mut bad = cod.to_vec();
+        bad[COD_DIR_LSYMTAB..COD_DIR_LSYMTAB + 4].copy_from_slice(&[0, 0, 0xFF, 0xFF]);
+        let _ = parse_cod_symbols(&bad);
+        assert!(parse_cod_symbols(&[]).is_empty());
     }
 
     #[test]

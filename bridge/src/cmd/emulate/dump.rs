@@ -15,11 +15,21 @@
 //! ```
 //!
 //! `pc` is a word address (the CPU's own PC); with --dump-memory, "sram" and "eeprom" (hex) follow.
+//!
+//! The PIC16F877's dump ([`render_pic`]) has the same shape with the midrange core's state: `pc`, `w`,
+//! `status`, `fsr`, `pclath`, the hardware stack (`stack`, oldest first, and its peak, overflows and
+//! underflows), `watchdog_resets`, and `ram_sha256` over the 368 bytes of general-purpose RAM in address
+//! order (0x20..0x7F, 0xA0..0xEF, 0x110..0x16F, 0x190..0x1EF: the order the gpsim differential suite
+//! compares them in), `eeprom_sha256` over the 256 EEPROM bytes; "ram" and "eeprom" with --dump-memory.
 use anyhow::{Context, Result};
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
 use super::End;
 use tether_emulator::avr::Atmega328p;
+use tether_emulator::pic14::Pic16f877;
+
+/// The PIC16F877's general-purpose RAM as 9-bit data addresses (368 bytes; the shared 0x70..0x7F once).
+const PIC_GPR: [std::ops::Range<u16>; 4] = [0x20..0x80, 0xA0..0xF0, 0x110..0x170, 0x190..0x1F0];
 
 /// The name the dump (and the oracle) gives a way of stopping.
 pub(super) fn stop_name(end: End) -> &'static str {
@@ -27,6 +37,7 @@ pub(super) fn stop_name(end: End) -> &'static str {
         End::SleepCli => "sleep_cli",
         End::MaxCycles => "max_cycles",
         End::Symbol => "symbol",
+        End::Asleep => "asleep",
     }
 }
 
@@ -60,9 +71,44 @@ pub(super) fn render(stop: &str, board: &Atmega328p, memory: bool) -> String {
     out
 }
 
+/// The PIC16F877 dump's text (module docs).
+pub(super) fn render_pic(stop: &str, board: &Pic16f877, memory: bool) -> String {
+    let cpu = board.cpu();
+    let stack = board.stack_report();
+    let returns: Vec<String> = cpu.stack().map(|a| a.to_string()).collect();
+    let ram: Vec<u8> = PIC_GPR.iter().flat_map(|r| r.clone()).map(|a| board.register(a)).collect();
+    let mut out = String::new();
+    let _ = writeln!(out, "{{");
+    let _ = writeln!(out, "  \"stop\": \"{stop}\",");
+    let _ = writeln!(out, "  \"cycles\": {},", board.cycles());
+    let _ = writeln!(out, "  \"pc\": {},", cpu.pc);
+    let _ = writeln!(out, "  \"w\": {},", cpu.w);
+    let _ = writeln!(out, "  \"status\": {},", cpu.status);
+    let _ = writeln!(out, "  \"fsr\": {},", cpu.fsr);
+    let _ = writeln!(out, "  \"pclath\": {},", cpu.pclath);
+    let _ = writeln!(out, "  \"stack\": [{}],", returns.join(", "));
+    let _ = writeln!(out, "  \"stack_peak\": {},", stack.peak_depth);
+    let _ = writeln!(out, "  \"stack_overflows\": {},", stack.overflows);
+    let _ = writeln!(out, "  \"stack_underflows\": {},", stack.underflows);
+    let _ = writeln!(out, "  \"watchdog_resets\": {},", board.watchdog_resets());
+    let _ = writeln!(out, "  \"ram_sha256\": \"{}\",", hex(&Sha256::digest(&ram)));
+    let end = if memory { "," } else { "" };
+    let _ = writeln!(out, "  \"eeprom_sha256\": \"{}\"{end}", hex(&Sha256::digest(board.eeprom())));
+    if memory {
+        let _ = writeln!(out, "  \"ram\": \"{}\",", hex(&ram));
+        let _ = writeln!(out, "  \"eeprom\": \"{}\"", hex(board.eeprom()));
+    }
+    let _ = writeln!(out, "}}");
+    out
+}
+
 /// Write the dump to `path`, or stderr for "-".
 pub(super) fn write(path: &str, stop: &str, board: &Atmega328p, memory: bool) -> Result<()> {
-    let text = render(stop, board, memory);
+    write_text(path, &render(stop, board, memory))
+}
+
+/// Write a dump's text to `path`, or stderr for "-".
+pub(super) fn write_text(path: &str, text: &str) -> Result<()> {
     if path == "-" {
         eprint!("{text}");
         Ok(())

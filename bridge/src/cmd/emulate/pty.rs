@@ -1,4 +1,5 @@
-//! `--pty`: USART0 on a pseudo-terminal that any serial program can open, paced to real time.
+//! `--pty`: USART0 (the PIC16F877's USART) on a pseudo-terminal that any serial program can open, paced to
+//! real time. Works on either MCU through [`Board`]; the caller passes the MCU's own chunk step.
 //!
 //! By default the pty behaves like an Uno's USB serial port: opening a serial port pulses DTR, which
 //! resets the board, so a client that opens the port always sees the firmware boot (pySerial even
@@ -22,7 +23,8 @@ use std::os::fd::{AsFd, AsRawFd, OwnedFd};
 use std::os::unix::fs::OpenOptionsExt;
 use std::time::{Duration, Instant};
 use super::End;
-use tether_emulator::avr::Atmega328p;
+use tether_emulator::EmuError;
+use tether_emulator::board::Board;
 
 /// Bytes kept for a reader that is slow or not there yet; beyond this the oldest are dropped (a real
 /// UART has no flow control either) and counted.
@@ -40,15 +42,9 @@ pub(super) const BOOT_DELAY: Duration = Duration::from_millis(300);
 /// How often a board held in reset looks whether a client opened the pty.
 const OPEN_POLL: Duration = Duration::from_millis(5);
 
-/// How a `--pty` run goes.
+/// How a `--pty` run goes (the stop conditions are the step's: see [`run`]).
 pub(super) struct Options {
-    /// Stop at this many cycles (counted from the last reset).
-    pub limit: u64,
-    /// Stop when the PC reaches this word address.
-    pub stop_pc: Option<u32>,
-    /// The chip's clock in Hz, for pacing.
-    pub clock: u64,
-    /// Emulated time per wall time; 0 = unpaced.
+    /// Emulated time per wall time; 0 = unpaced (board time is [`Board::cycle_hz`] cycles a second).
     pub speed: f64,
     /// Hold the board in reset until a client opens the pty, and reset it on each reopen.
     pub reset_on_open: bool,
@@ -65,9 +61,16 @@ enum Link {
     Running,
 }
 
-/// Run `board` with USART0 bridged to a new pty whose path is printed on stderr.
-pub(super) fn run(board: &mut Atmega328p, opts: &Options) -> Result<End> {
-    let Options { limit, stop_pc, clock, speed, reset_on_open } = *opts;
+/// Run `board` with its USART bridged to a new pty whose path is printed on stderr. `step` runs one chunk
+/// of the board and says when the run is over (--max-cycles counted from the last reset, the symbol).
+pub(super) fn run<B: Board>(
+    board: &mut B,
+    opts: &Options,
+    mut step: impl FnMut(&mut B) -> Result<Option<End>, EmuError>,
+) -> Result<End> {
+    let Options { speed, reset_on_open } = *opts;
+    let clock = board.cycle_hz();
+    let mut out = Vec::new();
     let pair = nix::pty::openpty(None, None).context("creating a pseudo-terminal")?;
     // Raw: no echo, no CR/LF translation, no line buffering; bytes pass as the firmware sends them.
     let mut termios = tcgetattr(pair.slave.as_fd()).context("reading the pty's settings")?;
@@ -123,8 +126,9 @@ pub(super) fn run(board: &mut Atmega328p, opts: &Options) -> Result<End> {
                 Err(e) => return Err(e).context("reading the pty"),
             }
         }
-        let stop = super::step_chunk(board, limit, stop_pc)?;
-        pending.extend(board.uart_output().map(|(_, byte)| byte));
+        let stop = step(board)?;
+        board.drain_uart_output(&mut out);
+        pending.extend(out.drain(..).map(|(_, byte)| byte));
         while pending.len() > MAX_PENDING {
             pending.pop_front();
             dropped += 1;
