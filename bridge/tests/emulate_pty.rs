@@ -169,18 +169,20 @@ fn reopening_the_pty_resets_the_board_again() {
     assert!(status.success());
 }
 
-/// The PIC16F877 on a pty: the corpus's `usart` program ("Hi PIC\r\n" at 19200 baud), read by a client
-/// that opens the pty late and flushes on open; the board waits in reset for it as the ATmega328P does.
+/// The PIC16F877 on a pty: the corpus's `usart` program ("Hi PIC\r\n" at 19200 baud) read by `cat`, a
+/// separate program; the board waits in reset until cat opens the pty, as the ATmega328P's does.
 #[test]
-fn a_pic16f877_usart_is_read_over_the_pty_by_a_separate_program() {
+fn a_pic16f877_usart_is_read_over_the_pty_by_cat() {
     let hex = Path::new(env!("CARGO_MANIFEST_DIR")).join("../emulator/tests/pic_corpus/usart.hex");
     let (mut tether, path) =
         emulate_on_pty(&["--mcu", "pic16f877", "--speed", "0", "--until-symbol", "done"], &hex);
     std::thread::sleep(LATE);
-    let port = open_like_pyserial(&path);
-    let rx = read_in_background(port, 8);
+    let mut cat = Command::new("cat").arg(&path).stdout(Stdio::piped()).spawn().expect("cat");
+    let rx = read_in_background(cat.stdout.take().unwrap(), 8);
     let got = rx.recv_timeout(Duration::from_secs(30));
+    let _ = cat.kill();
+    let _ = cat.wait();
     let status = tether.wait().unwrap();
-    assert_eq!(got.expect("nothing read in 30 s"), b"Hi PIC\r\n");
+    assert_eq!(got.expect("cat read nothing in 30 s"), b"Hi PIC\r\n");
     assert!(status.success());
 }
