@@ -41,6 +41,16 @@ pub(crate) struct Regs {
     pub(crate) fsr: u8,
     /// PCLATH (5 bits).
     pub(crate) pclath: u8,
+    /// STATUS.RP1:RP0 as the bank's first 9-bit address (0, 0x80, 0x100, 0x180), kept in step with
+    /// `status` by [`Regs::write_status`] (the only write that can change those bits), so a direct
+    /// address is one OR.
+    bank: u16,
+}
+
+/// The bank base STATUS selects for direct addressing.
+#[inline(always)]
+fn bank_of(status: u8) -> u16 {
+    u16::from(status & (status::RP1 | status::RP0)) << 2
 }
 
 /// An ALU result: the value and the STATUS bits the operation sets (`mask` selects them, `bits` holds
@@ -200,6 +210,7 @@ impl Regs {
             status: cpu.status,
             fsr: cpu.fsr,
             pclath: cpu.pclath,
+            bank: bank_of(cpu.status),
         }
     }
 
@@ -228,7 +239,7 @@ impl Regs {
     /// The 9-bit data address of file `f` (not INDF) in the bank STATUS.RP1:RP0 selects.
     #[inline(always)]
     pub(crate) fn direct_address(&self, f: u8) -> u16 {
-        (u16::from(self.status & (status::RP1 | status::RP0)) << 2) | u16::from(f)
+        self.bank | u16::from(f)
     }
 
     /// The page bits a GOTO or CALL takes from PCLATH<4:3>, above its 11-bit target.
@@ -289,6 +300,7 @@ impl Regs {
     #[inline(always)]
     pub(crate) fn write_status(&mut self, value: u8) {
         self.status = (self.status & status::READ_ONLY) | (value & !status::READ_ONLY);
+        self.bank = bank_of(self.status);
     }
 
     /// Sets the flags of an ALU result.
