@@ -168,3 +168,21 @@ fn reopening_the_pty_resets_the_board_again() {
     let status = tether.wait().unwrap();
     assert!(status.success());
 }
+
+/// The PIC16F877 on a pty: the corpus's `usart` program ("Hi PIC\r\n" at 19200 baud) read by `cat`, a
+/// separate program; the board waits in reset until cat opens the pty, as the ATmega328P's does.
+#[test]
+fn a_pic16f877_usart_is_read_over_the_pty_by_cat() {
+    let hex = Path::new(env!("CARGO_MANIFEST_DIR")).join("../emulator/tests/pic_corpus/usart.hex");
+    let (mut tether, path) =
+        emulate_on_pty(&["--mcu", "pic16f877", "--speed", "0", "--until-symbol", "done"], &hex);
+    std::thread::sleep(LATE);
+    let mut cat = Command::new("cat").arg(&path).stdout(Stdio::piped()).spawn().expect("cat");
+    let rx = read_in_background(cat.stdout.take().unwrap(), 8);
+    let got = rx.recv_timeout(Duration::from_secs(30));
+    let _ = cat.kill();
+    let _ = cat.wait();
+    let status = tether.wait().unwrap();
+    assert_eq!(got.expect("cat read nothing in 30 s"), b"Hi PIC\r\n");
+    assert!(status.success());
+}

@@ -247,3 +247,182 @@ fn ccp1_pwm_drives_rc2_from_tmr2_period_and_duty() {
     assert_eq!(edges, vec![(110, true), (160, false), (210, true), (260, false), (310, true)]);
     assert_eq!(b.register(0x16), 50, "duty latched into CCPR1H");
 }
+
+/// TMR1 on at 1:1 (T1CON 0x10), CCP1CON (0x17) = `mode`, CCP2CON (0x1D) = every rising edge, then spin;
+/// RC2 and RC1 stay inputs (TRISC resets to all ones), so the edges come from outside.
+fn capture_board(mode: u8) -> Pic16f877 {
+    board(&[movlw(0x01), movwf(0x10), movlw(mode), movwf(0x17), movlw(0x05), movwf(0x1D), goto(6)], CONFIG_WDT_OFF)
+}
+
+fn tmr1(b: &Pic16f877) -> u16 {
+    u16::from_le_bytes([b.register(0x0E), b.register(0x0F)])
+}
+
+/// Drives `edges` pulses on RC2 (high at k * 100, low at k * 100 + 50); returns after each edge of the
+/// mode's kind TMR1's count at that edge and what CCPR1 holds then.
+fn pulse_rc2(b: &mut Pic16f877, edges: u64, falling: bool) -> Vec<(u16, u16)> {
+    let mut seen = Vec::new();
+    for k in 1..=edges {
+        for (at, high) in [(k * 100, true), (k * 100 + 50, false)] {
+            b.run_until(at).unwrap();
+            let t = tmr1(b);
+            b.set_pin(Port::C, 2, high).unwrap();
+            if high != falling {
+                seen.push((t, b.io().ccp[0].ccpr()));
+            }
+        }
+    }
+    seen
+}
+
+#[test]
+fn ccp_capture_latches_tmr1_on_rc2_edges_every_edge_or_every_4th_or_16th_rising() {
+    // Every rising edge (0101) and every falling edge (0100): each one captures, and sets CCP1IF.
+    for (mode, falling) in [(0x05, false), (0x04, true)] {
+        let mut b = capture_board(mode);
+        for (t, ccpr) in pulse_rc2(&mut b, 5, falling) {
+            assert_eq!(ccpr, t, "mode {mode:04b}: CCPR1 is TMR1 at the edge");
+            assert!(t > 0);
+        }
+        assert_ne!(b.io().pir1 & 0x04, 0, "CCP1IF");
+    }
+    // Every 4th / 16th rising edge: the prescaler starts cleared, so the 4th (16th) edge is the first
+    // capture; the edges between leave CCPR1 and CCP1IF alone.
+    for (mode, every) in [(0x06, 4usize), (0x07, 16)] {
+        let mut b = capture_board(mode);
+        let seen = pulse_rc2(&mut b, 2 * every as u64, false);
+        for (i, &(t, ccpr)) in seen.iter().enumerate() {
+            let n = i + 1;
+            let want = if n < every { 0 } else { seen[(n / every) * every - 1].0 };
+            assert_eq!(ccpr, want, "mode {mode:04b}, rising edge {n}: TMR1 {t}");
+        }
+        assert_ne!(b.io().pir1 & 0x04, 0, "CCP1IF");
+        let mut b = capture_board(mode);
+        pulse_rc2(&mut b, every as u64 - 1, false);
+        assert_eq!(b.io().pir1 & 0x04, 0, "no CCP1IF before the {every}th edge");
+    }
+}
+
+#[test]
+fn ccp2_captures_on_rc1_and_leaving_capture_mode_clears_the_prescaler() {
+    let mut b = capture_board(0x06);
+    b.run_until(100).unwrap();
+    let t = tmr1(&b);
+    b.set_pin(Port::C, 1, true).unwrap();
+    assert_eq!(b.io().ccp[1].ccpr(), t, "CCPR2 is TMR1 at the RC1 edge");
+    assert_ne!(b.io().pir2 & 0x01, 0, "CCP2IF");
+
+    // CCP1 every 4th rising edge; when RB0 goes high the program turns CCP1 off and on again
+    // (`clrf CCP1CON`, `movlw 6`, `movwf CCP1CON`), which clears the prescaler (8.1.4).
+    const PORTB: u16 = 0x06;
+    const BTFSS_RB0: u16 = 0x1C00 | PORTB;
+    let words = [
+        movlw(0x01), movwf(0x10), movlw(0x06), movwf(0x17), // TMR1 on; CCP1 every 4th rising edge
+        BTFSS_RB0, goto(4),                                 // wait for RB0
+        clrf(0x17), movlw(0x06), movwf(0x17), goto(9),      // CCP1 off and on again; spin
+    ];
+    let mut b = board(&words, CONFIG_WDT_OFF);
+    pulse_rc2(&mut b, 3, false);
+    b.run_until(1_000).unwrap();
+    b.set_pin(Port::B, 0, true).unwrap();
+    b.run_until(1_020).unwrap();
+    assert_eq!(b.cpu().pc, 9, "the program has rewritten CCP1CON");
+    // Three more edges after the restart: 6 in all, but only 3 since the prescaler cleared.
+    let mut later = Vec::new();
+    for k in 11..=14 {
+        b.run_until(k * 100).unwrap();
+        let t = tmr1(&b);
+        b.set_pin(Port::C, 2, true).unwrap();
+        later.push((t, b.io().ccp[0].ccpr()));
+        b.run_until(k * 100 + 50).unwrap();
+        b.set_pin(Port::C, 2, false).unwrap();
+    }
+    assert_eq!(later[..3].iter().map(|&(_, c)| c).collect::<Vec<_>>(), [0, 0, 0], "no capture at edges 4..6");
+    assert_eq!(later[3].1, later[3].0, "the 4th edge after the restart captures");
+}
+
+const fn movf_w(f: u16) -> u16 {
+    0x0800 | (f & 0x7F)
+}
+const fn incf_f(f: u16) -> u16 {
+    0x0A80 | (f & 0x7F)
+}
+const fn btfss(f: u16, b: u16) -> u16 {
+    0x1C00 | (b << 7) | (f & 0x7F)
+}
+const RCSTA: u16 = 0x18;
+const RCREG: u16 = 0x1A;
+const PIR1: u16 = 0x0C;
+const FSR: u16 = 0x04;
+const INDF: u16 = 0x00;
+/// 19200 baud at 4 MHz (SPBRG 12, BRGH 1): 52 cycles a bit, 520 a frame.
+const FRAME: u64 = 520;
+
+/// USART at 19200 baud receiving (SPBRG 12, BRGH 1, RCSTA = SPEN | CREN), FSR = 0x40: words 0..=9.
+const USART_SETUP: [u16; 10] =
+    [bsf(STATUS, RP0), movlw(12), movwf(0x99), movlw(0x04), movwf(0x98), bcf(STATUS, RP0), movlw(0x90), movwf(RCSTA), movlw(0x40), movwf(FSR)];
+
+/// From word `at`: wait for RCIF, store RCSTA then RCREG at FSR (two bytes a byte received), forever.
+fn receive_loop(at: u16) -> [u16; 9] {
+    [btfss(PIR1, 5), goto(at), movf_w(RCSTA), movwf(INDF), incf_f(FSR), movf_w(RCREG), movwf(INDF), incf_f(FSR), goto(at)]
+}
+
+#[test]
+fn usart_ferr_is_buffered_with_its_byte_and_read_before_rcreg() {
+    let mut words = USART_SETUP.to_vec();
+    words.extend(receive_loop(10));
+    let mut b = board(&words, CONFIG_WDT_OFF);
+    b.run_until(20).unwrap();
+    b.push_uart_input(b"a");
+    b.push_uart_framing_error(b'b');
+    b.push_uart_input(b"c");
+    b.run_for(3 * FRAME + 100).unwrap();
+    let got: Vec<u8> = (0x40..0x46).map(|a| b.register(a)).collect();
+    // RCSTA as read before each RCREG: FERR (bit 2) only while the bad byte is at the head.
+    assert_eq!(got, [0x90, b'a', 0x94, b'b', 0x90, b'c']);
+    assert_eq!(b.register(RCSTA) & 0x04, 0, "FERR clears once the bad byte is read");
+    assert_eq!(b.uart_dropped(), (0, 0, 0));
+}
+
+#[test]
+fn usart_overrun_keeps_the_fifo_inhibits_reception_until_cren_is_cleared() {
+    // Wait for RB0, then: RCSTA, RCREG, RCREG, RCSTA stored at FSR; CREN cleared and set; RCSTA stored;
+    // then the receive loop.
+    const PORTB: u16 = 0x06;
+    let mut words = USART_SETUP.to_vec();
+    words.extend([btfss(PORTB, 0), goto(10)]);
+    for f in [RCSTA, RCREG, RCREG, RCSTA] {
+        words.extend([movf_w(f), movwf(INDF), incf_f(FSR)]);
+    }
+    words.extend([bcf(RCSTA, 4), bsf(RCSTA, 4), movf_w(RCSTA), movwf(INDF), incf_f(FSR)]);
+    let at = words.len() as u16;
+    words.extend(receive_loop(at));
+    let mut b = board(&words, CONFIG_WDT_OFF);
+    b.run_until(20).unwrap();
+    b.push_uart_input(b"abc");
+    b.run_for(3 * FRAME + 100).unwrap();
+    assert_eq!(b.register(RCSTA), 0x92, "OERR on the 3rd byte");
+    assert_eq!(b.uart_dropped().2, 1, "the 3rd byte is lost");
+    b.set_pin(Port::B, 0, true).unwrap();
+    b.run_for(100).unwrap();
+    b.push_uart_input(b"d");
+    b.run_for(FRAME + 100).unwrap();
+    let got: Vec<u8> = (0x40..0x48).map(|a| b.register(a)).collect();
+    // OERR with both FIFO bytes readable; clearing CREN clears OERR; then reception goes on.
+    assert_eq!(got, [0x92, b'a', b'b', 0x92, 0x90, 0x90, b'd', 0]);
+}
+
+#[test]
+fn a_program_memory_read_fills_eedath_eedata_and_ignores_the_next_two_instructions() {
+    // Bank 2: EEADR = 10 (EEADRH stays 0); bank 3: EEPGD, RD; then two INCFs the read makes the core
+    // ignore (datasheet 4.5), one it runs, and a spin; the word at 10 is data.
+    let words = [
+        bsf(STATUS, 6), movlw(10), movwf(0x10D), bsf(STATUS, RP0), bsf(0x18C, 7), bsf(0x18C, 0),
+        incf_f(0x70), incf_f(0x70), incf_f(0x71), goto(9), 0x1234,
+    ];
+    let mut b = board(&words, CONFIG_WDT_OFF);
+    assert_eq!(b.run_until_pc(9, 100).unwrap(), RunStop::PcReached);
+    assert_eq!((b.register(0x10C), b.register(0x10E)), (0x34, 0x12), "EEDATA, EEDATH");
+    assert_eq!((b.register(0x70), b.register(0x71)), (0, 1), "the two instructions after RD are ignored");
+    assert_eq!(b.cycles(), 9, "6 instructions, 2 ignored cycles, 1 instruction");
+}

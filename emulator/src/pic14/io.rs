@@ -9,15 +9,15 @@
 //!
 //! Modelled: the ports, TMR0 with its prescaler, TMR1 (internal clock), TMR2 with PR2 and its
 //! postscaler, the watchdog, the USART (asynchronous), the data EEPROM, the analog / digital pin
-//! selection of ADCON1, the A/D converter, CCP1 / CCP2 in PWM and compare modes. CCP capture, the SSP
-//! and the parallel slave port are not yet: their registers hold what is written and
-//! nothing counts, converts or raises a flag.
+//! selection of ADCON1, the A/D converter, CCP1 / CCP2 in PWM, compare and capture modes. The SSP and
+//! the parallel slave port are not yet: their registers hold what is written and nothing counts,
+//! converts or raises a flag.
 
 use crate::pic14::bus::Bus;
 use crate::pic14::peripherals::adc::Adc;
 use crate::pic14::peripherals::ccp::{Ccp, ccpcon};
 use crate::pic14::peripherals::eeprom::Eeprom;
-use crate::pic14::peripherals::gpio::{Gpio, Port};
+use crate::pic14::peripherals::gpio::{Gpio, Port, PortState};
 use crate::pic14::peripherals::timer0::Timer0;
 use crate::pic14::peripherals::timer1::Timer1;
 use crate::pic14::peripherals::timer2::Timer2;
@@ -50,8 +50,11 @@ const SLOT_CCP2: usize = 9;
 const SLOT_CMP1: usize = 10;
 /// Scheduler slot: CCP2's compare match.
 const SLOT_CMP2: usize = 11;
+/// Scheduler slot: a program-memory read (EECON1.RD with EEPGD) ends the core's batch, so the board
+/// performs it before the next instruction.
+const SLOT_PGM_READ: usize = 12;
 /// Number of slots.
-const SLOTS: usize = 12;
+const SLOTS: usize = 13;
 /// CCP1's pin, RC2.
 const CCP1_PIN: u8 = 1 << 2;
 /// CCP2's pin, RC1.
@@ -144,6 +147,9 @@ pub struct Io {
     pub gpio: Gpio,
     sched: Scheduler<SLOTS>,
     deadline: u64,
+    /// The deadline, or the cycle after `irq_since` while `irq` is set: [`Bus::due`], kept in a field
+    /// because the core compares it before every instruction.
+    due: u64,
     irq: bool,
     /// The cycle `irq` last became true.
     irq_since: u64,
@@ -183,6 +189,7 @@ impl Io {
             gpio: Gpio::default(),
             sched: Scheduler::new(),
             deadline: u64::MAX,
+            due: u64::MAX,
             irq: false,
             irq_since: 0,
             wake: false,
@@ -334,7 +341,7 @@ impl Io {
     fn reschedule_timer0(&mut self) {
         let due = if self.asleep { None } else { self.timer0.next_overflow() };
         self.sched.set(SLOT_TMR0, due);
-        self.deadline = self.sched.next_cycle();
+        self.refresh_deadline();
     }
 
     /// A TMR2 period starts at `cycle`: each CCP in PWM mode sets its pin (unless its duty is 0) and
@@ -351,8 +358,34 @@ impl Io {
         }
     }
 
+    /// Changes a port through `f` at `cycle`; on PORTC, an edge of RC2 / RC1 is an event for a CCP in
+    /// capture mode.
+    fn update_port(&mut self, port: Port, cycle: u64, f: impl FnOnce(&mut PortState)) {
+        let before = self.gpio.read(port);
+        self.gpio.update(port, cycle, f);
+        if port == Port::C {
+            self.port_c_edges(before, cycle);
+        }
+    }
+
+    /// PORTC's levels were `before` until `cycle`: captures on the edges of the CCP pins.
+    fn port_c_edges(&mut self, before: u8, cycle: u64) {
+        let after = self.gpio.read(Port::C);
+        for (i, pin) in [(0, CCP1_PIN), (1, CCP2_PIN)] {
+            if (before ^ after) & pin != 0 && self.ccp[i].capture_edge(after & pin != 0) {
+                self.ccp[i].capture(self.timer1.read(cycle));
+                if i == 0 {
+                    self.pir1 |= pir1::CCP1IF;
+                } else {
+                    self.pir2 |= pir2::CCP2IF;
+                }
+                self.update_lines(cycle);
+            }
+        }
+    }
+
     fn set_ccp_pin(&mut self, pin: u8, high: bool, cycle: u64) {
-        self.gpio.update(Port::C, cycle, |s| {
+        self.update_port(Port::C, cycle, |s| {
             s.peripheral_level = if high { s.peripheral_level | pin } else { s.peripheral_level & !pin };
         });
     }
@@ -362,9 +395,10 @@ impl Io {
         let (slot, pin) = if i == 0 { (SLOT_CCP1, CCP1_PIN) } else { (SLOT_CCP2, CCP2_PIN) };
         let was = self.ccp[i].drives_pin();
         self.ccp[i].con = value & ccpcon::IMPLEMENTED;
+        self.ccp[i].mode_written();
         let drives = self.ccp[i].drives_pin();
         if drives != was {
-            self.gpio.update(Port::C, cycle, |s| {
+            self.update_port(Port::C, cycle, |s| {
                 s.peripheral = if drives { s.peripheral | pin } else { s.peripheral & !pin };
                 s.peripheral_level &= !pin;
             });
@@ -387,7 +421,7 @@ impl Io {
             };
             self.sched.set(slot, due);
         }
-        self.deadline = self.sched.next_cycle();
+        self.refresh_deadline();
     }
 
     /// A compare match of CCP `i` at `at`.
@@ -416,7 +450,14 @@ impl Io {
 
     fn reschedule_watchdog(&mut self) {
         self.sched.set(SLOT_WDT, self.watchdog.due(self.timer0.option));
+        self.refresh_deadline();
+    }
+
+    /// The scheduler's next event is the deadline; [`Bus::due`] follows it.
+    #[inline(always)]
+    fn refresh_deadline(&mut self) {
         self.deadline = self.sched.next_cycle();
+        self.due = if self.irq { self.deadline.min(self.irq_since.saturating_add(1)) } else { self.deadline };
     }
 
     /// Recomputes the interrupt and wake lines from INTCON / PIRs / PIEs, and the deadline.
@@ -429,7 +470,7 @@ impl Io {
             self.irq_since = cycle;
         }
         self.irq = irq;
-        self.deadline = self.sched.next_cycle();
+        self.refresh_deadline();
     }
 
     /// Handles every event due at or before `now`.
@@ -508,6 +549,12 @@ impl Io {
         self.sync_usart(cycle);
     }
 
+    /// Queue one UART byte with a bad stop bit (a framing error) at `cycle`.
+    pub fn push_uart_framing_error(&mut self, byte: u8, cycle: u64) {
+        self.usart.push_framing_error(byte, cycle);
+        self.sync_usart(cycle);
+    }
+
     /// Drive (or release, `None`) a pin from outside at `cycle`. RB0/INT edges of the OPTION_REG.INTEDG
     /// polarity set INTF; a change of an input among RB7..RB4 sets RBIF.
     pub fn drive_pin(&mut self, port: Port, bit: u8, level: Option<bool>, cycle: u64) {
@@ -520,6 +567,9 @@ impl Io {
             None => s.driven &= !(1 << bit),
         });
         let after = self.gpio.read(port);
+        if port == Port::C {
+            self.port_c_edges(before, cycle);
+        }
         if port == Port::B {
             let tris = self.gpio.ports[Port::B.index()].tris;
             let rising = self.timer0.option & option::INTEDG != 0;
@@ -609,7 +659,7 @@ impl Bus for Io {
             CCP2CON => self.write_ccpcon(1, value, cycle),
             PORTA | PORTB | PORTC | PORTD | PORTE => {
                 let port = Port::ALL[usize::from(c - PORTA)];
-                self.gpio.update(port, cycle, |s| s.latch = value);
+                self.update_port(port, cycle, |s| s.latch = value);
             }
             INTCON => {
                 self.intcon = value;
@@ -641,7 +691,7 @@ impl Bus for Io {
             }
             TRISA | TRISB | TRISC | TRISD => {
                 let port = Port::ALL[usize::from(c - TRISA)];
-                self.gpio.update(port, cycle, |s| s.tris = value);
+                self.update_port(port, cycle, |s| s.tris = value);
             }
             TRISE => {
                 self.trise_high = value & TRISE_WRITABLE & !Port::E.mask();
@@ -670,18 +720,23 @@ impl Bus for Io {
                     // Clearing GO (or ADON) aborts a conversion: no result, no ADIF.
                     self.sched.cancel(SLOT_ADC);
                 }
-                self.deadline = self.sched.next_cycle();
+                self.refresh_deadline();
             }
             EEDATA => self.eeprom.eedata = value,
             EEADR => self.eeprom.eeadr = value,
             EEDATH => self.eeprom.eedath = value & 0x3F,
             EEADRH => self.eeprom.eeadrh = value & 0x1F,
-            EECON1 if self.eeprom.write_eecon1(value) => {
-                let t = self.instruction_hz * crate::pic14::peripherals::eeprom::WRITE_TIME_US / 1_000_000;
-                self.sched.schedule(SLOT_EE, cycle + t.max(1));
-                self.deadline = self.sched.next_cycle();
+            EECON1 => {
+                if self.eeprom.write_eecon1(value) {
+                    let t = self.instruction_hz * crate::pic14::peripherals::eeprom::WRITE_TIME_US / 1_000_000;
+                    self.sched.schedule(SLOT_EE, cycle + t.max(1));
+                }
+                if self.eeprom.program_read_pending() {
+                    // The instruction writing EECON1 ends at `cycle + 1`: stop there.
+                    self.sched.schedule(SLOT_PGM_READ, cycle + 1);
+                }
+                self.refresh_deadline();
             }
-            EECON1 => {}
             EECON2 => self.eeprom.write_eecon2(value),
             _ if Self::plain_register(c) => self.plain[usize::from(c)] = value,
             _ => {}
@@ -739,5 +794,10 @@ impl Bus for Io {
     #[inline(always)]
     fn deadline(&self) -> u64 {
         self.deadline
+    }
+
+    #[inline(always)]
+    fn due(&self) -> u64 {
+        self.due
     }
 }
