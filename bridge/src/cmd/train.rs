@@ -7,10 +7,16 @@ use tether_bridge::experiment::{Experiment, defaults, kinds, learners, load_file
 
 /// Train a learner on a world as an experiment file says, into a run directory.
 ///
-/// FILE is an experiment (TOML; see experiments/ and `--plan`). With no FILE the embedded default runs
-/// (experiments/frozen-lake-q.toml: Q-learning on slippery FrozenLake, about a second).
+/// FILE is an experiment (TOML; see experiments/ and `--plan`). With no FILE the embedded default runs:
+/// experiments/alice-compact-q.toml, the main job: compact-q learning safe wandering in Alice's X-maze
+/// on the emulated PIC16F877 (the committed firmware image), supervised over the protocol, 20 emulated
+/// minutes of learning and 10 of testing, in a few seconds. An on-device run writes minutes.csv and
+/// minutes.png (the device's reward sum per minute: the paper's learning curve), table.json and
+/// table.png (the Q-table read back from the chip), summary.json and firmware.hex (what ran); it
+/// cannot be resumed (the learning state is on the chip). `--set device.link=/dev/ttyUSB0` runs it on
+/// the real robot.
 ///
-/// The run directory (--out, default runs/<name>-seed<seed>-<UTC time>/) gets config.toml (the
+/// The run directory of a direct experiment (--out, default runs/<name>-seed<seed>-<UTC time>/) gets config.toml (the
 /// experiment with every default filled in), steps.csv (a line per step), curve.csv (a line per
 /// episode, with moving averages), checkpoint.json and table.json (every log.checkpoint_every episodes,
 /// written atomically), eval.csv (the greedy test phase), summary.json (the figures against the file's
