@@ -37,6 +37,9 @@ fn ok(out: &Output) -> String {
     String::from_utf8(out.stdout.clone()).unwrap()
 }
 
+/// The direct experiment these sweeps run.
+const LAKE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../experiments/frozen-lake-q.toml");
+
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("tether-sweep-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -45,7 +48,7 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn sweep(out: &Path, extra: &[&str]) -> String {
-    let mut args = vec!["sweep", "-q", "--out", out.to_str().unwrap()];
+    let mut args = vec!["sweep", LAKE, "-q", "--out", out.to_str().unwrap()];
     args.extend(GRID);
     args.extend(extra);
     ok(&tether(&args))
@@ -120,6 +123,7 @@ fn shards_merge_into_the_unsharded_table() {
     let other = root.join("other");
     let mut args = vec![
         "sweep",
+        LAKE,
         "-q",
         "--out",
         other.to_str().unwrap(),
@@ -151,7 +155,7 @@ fn bad_sweeps_are_errors_before_anything_runs() {
         (vec!["--shard", "3/3"], "0 <= i < n"),
         (vec!["--seeds", "0"], "at least 1"),
     ] {
-        let mut all = vec!["sweep", "-q", "--out", root.to_str().unwrap()];
+        let mut all = vec!["sweep", LAKE, "-q", "--out", root.to_str().unwrap()];
         all.extend(args.iter().copied());
         let out = tether(&all);
         assert!(!out.status.success(), "{args:?}");

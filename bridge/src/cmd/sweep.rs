@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use tether_bridge::experiment::overrides::{self, Assignment};
 use tether_bridge::experiment::sweep::table::Table;
 use tether_bridge::experiment::sweep::{Shard, Sweep, run};
-use tether_bridge::experiment::{defaults, load_file, rundir};
+use tether_bridge::experiment::{load_file, rundir};
 
 /// Run an experiment over a grid of parameters and seeds, the cells in parallel, into one summary table.
 ///
@@ -28,7 +28,7 @@ use tether_bridge::experiment::{defaults, load_file, rundir};
 /// --grid temperature=0.1,0.5,1 --seeds 10
 #[derive(Debug, clap::Args)]
 pub struct Cmd {
-    /// The experiment file; the embedded default without one.
+    /// The experiment file (a direct one: host learners against simulated worlds).
     #[arg(value_name = "FILE")]
     file: Option<PathBuf>,
     /// An axis of the grid: KEY=V1,V2,... (repeatable; given, these make the whole grid and the file's
@@ -67,13 +67,20 @@ impl Cmd {
         if !self.merge.is_empty() {
             return self.merge();
         }
-        let (exp, origin) = match &self.file {
-            Some(path) => (load_file(path)?, path.display().to_string()),
-            None => (
-                defaults::default_experiment()?,
-                defaults::DEFAULT_ORIGIN.to_string(),
-            ),
+        let Some(path) = &self.file else {
+            anyhow::bail!(
+                "give an experiment file: a sweep runs a host learner's grid, e.g. \
+                 `tether sweep experiments/alice-float-q.toml` (the paper's beta x tau grid) or \
+                 experiments/frozen-lake-q.toml"
+            )
         };
+        let (exp, origin) = (load_file(path)?, path.display().to_string());
+        if exp.body.kind != tether_bridge::experiment::Kind::Direct {
+            anyhow::bail!(
+                "{origin} is an on-device experiment: its learner runs on the MCU, one run at a time \
+                 (`tether train {origin} --seed N`); sweep a direct experiment instead"
+            );
+        }
         let changes: Vec<Assignment> = self
             .set
             .iter()

@@ -1,6 +1,6 @@
 //! The experiment file's checks: each way a file can be wrong names its line and key.
 
-use super::defaults::DEFAULT_EXPERIMENT;
+use super::defaults::{DEFAULT_EXPERIMENT, LAKE_EXPERIMENT};
 use super::{ExperimentError, load_str};
 
 fn error_of(text: &str) -> (usize, Option<String>, String) {
@@ -24,14 +24,29 @@ fn line_of(text: &str, needle: &str) -> usize {
 }
 
 #[test]
-fn the_default_experiment_loads_and_round_trips_through_its_resolved_form() {
-    let exp = load_str(DEFAULT_EXPERIMENT, "default").unwrap();
+fn the_experiments_load_and_round_trip_through_their_resolved_form() {
+    let exp = load_str(LAKE_EXPERIMENT, "lake").unwrap();
     assert_eq!(exp.world.name, "frozen-lake");
     assert_eq!(exp.learner.params["alpha"].as_float(), Some(0.1));
-    let text = exp.to_toml().unwrap();
-    let again = load_str(&text, "resolved").unwrap();
-    assert_eq!(again, exp);
-    assert_eq!(again.to_toml().unwrap(), text);
+    let default = load_str(DEFAULT_EXPERIMENT, "default").unwrap();
+    assert_eq!((default.world.name.as_str(), default.learner.name.as_str()), ("alice-x-maze", "compact-q"));
+    assert_eq!(default.learner.params["theta_q"].as_integer(), Some(100));
+    for exp in [exp, default] {
+        let text = exp.to_toml().unwrap();
+        let again = load_str(&text, "resolved").unwrap();
+        assert_eq!(again, exp);
+        assert_eq!(again.to_toml().unwrap(), text);
+    }
+}
+
+#[test]
+fn an_on_device_experiment_names_wired_worlds_and_device_learners() {
+    let wrong_world = DEFAULT_EXPERIMENT.replace("name = \"alice-x-maze\"", "name = \"frozen-lake\"");
+    let e = load_str(&wrong_world, "t.toml").unwrap_err().to_string();
+    assert!(e.contains("no wired world is called `frozen-lake`"), "{e}");
+    let wrong_key = DEFAULT_EXPERIMENT.replace("period_ms = 200", "period = 200");
+    let e = load_str(&wrong_key, "t.toml").unwrap_err().to_string();
+    assert!(e.contains("unknown field `period`"), "{e}");
 }
 
 #[test]
@@ -50,7 +65,7 @@ fn defaults_are_filled_in() {
 
 #[test]
 fn an_unknown_key_in_a_world_is_named_at_its_line() {
-    let text = DEFAULT_EXPERIMENT.replace("slippery = true", "slipery = true");
+    let text = LAKE_EXPERIMENT.replace("slippery = true", "slipery = true");
     let (line, key, message) = error_of(&text);
     assert_eq!(line, line_of(&text, "slipery"));
     assert_eq!(key.as_deref(), Some("world.slipery"));
@@ -59,7 +74,7 @@ fn an_unknown_key_in_a_world_is_named_at_its_line() {
 
 #[test]
 fn a_wrong_type_in_the_learner_is_named_at_its_line() {
-    let text = DEFAULT_EXPERIMENT.replace("alpha = 0.1", "alpha = \"fast\"");
+    let text = LAKE_EXPERIMENT.replace("alpha = 0.1", "alpha = \"fast\"");
     let (line, key, _) = error_of(&text);
     assert_eq!(
         (line, key.as_deref()),
@@ -69,21 +84,21 @@ fn a_wrong_type_in_the_learner_is_named_at_its_line() {
 
 #[test]
 fn an_unknown_top_level_or_section_key_is_named() {
-    let text = DEFAULT_EXPERIMENT.replace("seed = 1", "sead = 1");
+    let text = LAKE_EXPERIMENT.replace("seed = 1", "sead = 1");
     assert_eq!(error_of(&text).1.as_deref(), Some("sead"));
-    let text = DEFAULT_EXPERIMENT.replace("episodes = 10000", "episode = 10000");
+    let text = LAKE_EXPERIMENT.replace("episodes = 10000", "episode = 10000");
     let (line, key, _) = error_of(&text);
     assert_eq!(
         (line, key.as_deref()),
         (line_of(&text, "episode = 10000"), Some("budget.episode"))
     );
-    let text = DEFAULT_EXPERIMENT.replace("policy = \"boltzmann\"", "policy = \"boltzman\"");
+    let text = LAKE_EXPERIMENT.replace("policy = \"boltzmann\"", "policy = \"boltzman\"");
     assert_eq!(
         error_of(&text).1.as_deref(),
         Some("learner.exploration.policy")
     );
     // Inside an inline table of a tagged enum: the line of the typo and the full path.
-    let text = DEFAULT_EXPERIMENT.replace("rate = 0.9999", "rat = 0.9999");
+    let text = LAKE_EXPERIMENT.replace("rate = 0.9999", "rat = 0.9999");
     let (line, key, _) = error_of(&text);
     assert_eq!(
         (line, key.as_deref()),
@@ -96,10 +111,10 @@ fn an_unknown_top_level_or_section_key_is_named() {
 
 #[test]
 fn a_missing_key_and_an_unknown_name_are_named() {
-    let text = DEFAULT_EXPERIMENT.replace("gamma = 0.99\n", "");
+    let text = LAKE_EXPERIMENT.replace("gamma = 0.99\n", "");
     let (_, key, message) = error_of(&text);
     assert_eq!(key.as_deref(), Some("learner.gamma"), "{message}");
-    let text = DEFAULT_EXPERIMENT.replace("name = \"frozen-lake\"", "name = \"frozen-pond\"");
+    let text = LAKE_EXPERIMENT.replace("name = \"frozen-lake\"", "name = \"frozen-pond\"");
     let (line, key, _) = error_of(&text);
     assert_eq!(
         (line, key.as_deref()),
@@ -109,19 +124,19 @@ fn a_missing_key_and_an_unknown_name_are_named() {
 
 #[test]
 fn values_the_learner_refuses_are_named_at_their_line() {
-    let text = DEFAULT_EXPERIMENT.replace("alpha = 0.1", "alpha = 2.0");
+    let text = LAKE_EXPERIMENT.replace("alpha = 0.1", "alpha = 2.0");
     let (line, key, _) = error_of(&text);
     assert_eq!(
         (line, key.as_deref()),
         (line_of(&text, "alpha = 2.0"), Some("learner.alpha"))
     );
-    let text = DEFAULT_EXPERIMENT.replace("episodes = 10000", "minutes = 3.0");
+    let text = LAKE_EXPERIMENT.replace("episodes = 10000", "minutes = 3.0");
     assert_eq!(error_of(&text).1.as_deref(), Some("budget.minutes"));
 }
 
 #[test]
 fn broken_toml_is_located() {
-    let text = DEFAULT_EXPERIMENT.replace("gamma = 0.99", "gamma = ");
+    let text = LAKE_EXPERIMENT.replace("gamma = 0.99", "gamma = ");
     let (line, _, _) = error_of(&text);
     assert_eq!(line, line_of(&text, "gamma = "));
     assert!(matches!(
@@ -144,7 +159,7 @@ fn show_messages() {
     ] {
         println!(
             "{}\n",
-            load_str(&DEFAULT_EXPERIMENT.replace(from, to), "t.toml").unwrap_err()
+            load_str(&LAKE_EXPERIMENT.replace(from, to), "t.toml").unwrap_err()
         );
     }
 }

@@ -224,7 +224,7 @@ fn set(table: &mut toml::Table, path: &[String], value: toml::Value) -> Result<(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiment::defaults::default_experiment;
+    use crate::experiment::defaults::lake_experiment as default_experiment;
 
     #[test]
     fn bare_and_dotted_keys_change_the_experiment() {

@@ -199,7 +199,7 @@ impl Sweep {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiment::defaults::default_experiment;
+    use crate::experiment::defaults::lake_experiment as default_experiment;
 
     #[test]
     fn cells_run_through_the_grid_with_the_seeds_fastest() {
