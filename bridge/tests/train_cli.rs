@@ -420,7 +420,9 @@ fn the_default_runs_compact_q_on_the_emulated_pic() {
     assert_eq!(table["device_cells"].as_array().unwrap().len(), 45);
     // The robot learned something a random walk (about -10 a minute here) does not earn.
     assert!(s["train"]["mean_return"].as_f64().unwrap() > 50.0, "{text}");
-    // Not resumable: the learning state is on the chip.
+    // Not resumable, nor evaluated on the host: the learning state and the policy are on the chip.
     let again = tether(&["train", "-q", "--resume", dir.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&again.stderr).contains("cannot be resumed"));
+    let eval = tether(&["eval", dir.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&eval.stderr).contains("is an on-device run"));
 }

@@ -33,6 +33,14 @@ impl Cmd {
     /// Run it.
     pub fn run(self) -> Result<()> {
         let mut exp = load_file(&self.dir.join(rundir::CONFIG))?;
+        if exp.body.kind == tether_bridge::experiment::Kind::OnDevice {
+            anyhow::bail!(
+                "{} is an on-device run: its policy is on the chip (and in table.json, summary.json and \
+                 minutes.csv's test minutes). Run its test phase again with `tether train` on the same \
+                 experiment, or `PolicyLoad` it on the device",
+                self.dir.display()
+            );
+        }
         let ck = Checkpoint::read(&self.dir)?;
         if let Some(seed) = self.seed {
             exp.body.seed = seed;
