@@ -68,7 +68,7 @@ pub struct Cmd {
     /// With --json: also write SRAM and EEPROM contents as hex.
     #[arg(long, requires = "json")]
     dump_memory: bool,
-    /// Load EEPROM contents from FILE (raw 1024 bytes) if it exists, and save them there at the end, so a
+    /// Load EEPROM contents from FILE (raw bytes: 1024 on the ATmega328P, 256 on the PIC16F877) if it exists, and save them there at the end, so a
     /// learned policy survives a power cycle. It overrides the image's .eeprom section.
     #[arg(long, value_name = "FILE")]
     eeprom: Option<PathBuf>,
