@@ -68,8 +68,9 @@ pub struct Cmd {
     /// With --json: also write SRAM and EEPROM contents as hex.
     #[arg(long, requires = "json")]
     dump_memory: bool,
-    /// Load EEPROM contents from FILE (raw bytes: 1024 on the ATmega328P, 256 on the PIC16F877) if it exists, and save them there at the end, so a
-    /// learned policy survives a power cycle. It overrides the image's .eeprom section.
+    /// Load EEPROM contents from FILE (raw bytes: 1024 on the ATmega328P, 256 on the PIC16F877) if it
+    /// exists, and save them there at the end, so a learned policy survives a power cycle. It overrides
+    /// the image's EEPROM contents.
     #[arg(long, value_name = "FILE")]
     eeprom: Option<PathBuf>,
     /// The clock in Hz (timing of the USART, timers and --pty pacing follows it); 16 MHz for the
