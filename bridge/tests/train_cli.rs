@@ -426,3 +426,31 @@ fn the_default_runs_compact_q_on_the_emulated_pic() {
     let eval = tether(&["eval", dir.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&eval.stderr).contains("is an on-device run"));
 }
+
+/// Taxi and Holland's maze save their generators between episodes too: their runs resume exactly.
+#[test]
+fn taxi_and_maze_runs_resume_as_unbroken_ones() {
+    for (file, episodes) in [("taxi-qlite", "200"), ("holland-pas", "40")] {
+        let path = format!("{}/../experiments/{file}.toml", env!("CARGO_MANIFEST_DIR"));
+        let root = scratch(&format!("resume-{file}"));
+        let (whole, parts) = (root.join("whole"), root.join("parts"));
+        let args = |out: &Path| -> Vec<String> {
+            [&path, "-q", "--out", out.to_str().unwrap(), "--set", &format!("budget.episodes={episodes}")]
+                .iter()
+                .map(|s| s.to_string())
+                .chain(["--set", "log.checkpoint_every=10", "--set", "eval.episodes=20", "--set", "log.plots=false"].map(String::from))
+                .collect()
+        };
+        let run = |extra: &[&str], out: &Path| {
+            let mut a: Vec<String> = vec!["train".into()];
+            a.extend(args(out));
+            a.extend(extra.iter().map(|s| s.to_string()));
+            ok(&tether(&a.iter().map(String::as_str).collect::<Vec<_>>()))
+        };
+        run(&[], &whole);
+        let first = run(&["--pause-after", "15"], &parts);
+        assert!(first.contains("paused"), "{file}: {first}");
+        ok(&tether(&["train", "-q", "--resume", parts.to_str().unwrap()]));
+        same_files(&whole, &parts);
+    }
+}

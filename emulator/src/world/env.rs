@@ -62,6 +62,23 @@ pub trait Env: Send + std::fmt::Debug {
     }
 }
 
+/// The checkpoint of a world whose only state between episodes is its generator (a reset puts the
+/// rest back where it starts): `{"world": NAME, "rng": STATE}`.
+pub fn rng_checkpoint(world: &str, rng: &crate::rng::Rng) -> serde_json::Value {
+    serde_json::json!({ "world": world, "rng": rng.state() })
+}
+
+/// The generator of a checkpoint [`rng_checkpoint`] wrote for `world`; another world's, or a damaged
+/// one, is an error.
+pub fn rng_from_checkpoint(world: &'static str, saved: &serde_json::Value) -> Result<crate::rng::Rng, EnvError> {
+    let bad = |reason: &str| EnvError::BadConfig { env: world, reason: reason.into() };
+    if saved.get("world").and_then(|w| w.as_str()) != Some(world) {
+        return Err(bad("the checkpoint is of another world (or of this one with other parameters)"));
+    }
+    let state = saved.get("rng").and_then(|r| r.as_u64()).ok_or_else(|| bad("the checkpoint has no generator state"))?;
+    Ok(crate::rng::Rng::from_state(state))
+}
+
 /// What a direct world refuses.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]

@@ -120,15 +120,10 @@ impl Env for FrozenLake {
     }
     fn save(&self) -> Option<serde_json::Value> {
         // Between episodes only the slips' generator carries over (reset puts the agent on S).
-        Some(serde_json::json!({ "world": self.name(), "rng": self.rng.state() }))
+        Some(super::env::rng_checkpoint(self.name(), &self.rng))
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), EnvError> {
-        let bad = |reason: &str| EnvError::BadConfig { env: self.name(), reason: reason.into() };
-        if saved.get("world").and_then(|w| w.as_str()) != Some(self.name()) {
-            return Err(bad("the checkpoint is of another world (or of the lake with other slipperiness)"));
-        }
-        let rng = saved.get("rng").and_then(|r| r.as_u64()).ok_or_else(|| bad("the checkpoint has no generator state"))?;
-        self.rng = Rng::from_state(rng);
+        self.rng = super::env::rng_from_checkpoint(self.name(), saved)?;
         self.reset();
         Ok(())
     }

@@ -215,6 +215,15 @@ impl Env for Taxi {
     fn state_count(&self) -> Option<usize> {
         Some(STATES)
     }
+    fn save(&self) -> Option<serde_json::Value> {
+        // Between episodes only the generator of the initial states carries over.
+        Some(super::env::rng_checkpoint(self.name(), &self.rng))
+    }
+    fn load(&mut self, saved: &serde_json::Value) -> Result<(), EnvError> {
+        self.rng = super::env::rng_from_checkpoint(self.name(), saved)?;
+        self.over = true;
+        Ok(())
+    }
     fn reset(&mut self) -> Observation {
         // Uniform over the initial states, in index order, as a categorical sample over
         // `initial_state_distrib` is.

@@ -207,6 +207,15 @@ impl Env for HollandMaze {
     fn state_count(&self) -> Option<usize> {
         Some(PERCEPTS)
     }
+    fn save(&self) -> Option<serde_json::Value> {
+        // Between trials only the generator of the start headings carries over.
+        Some(super::env::rng_checkpoint(NAME, &self.rng))
+    }
+    fn load(&mut self, saved: &serde_json::Value) -> Result<(), EnvError> {
+        self.rng = super::env::rng_from_checkpoint(NAME, saved)?;
+        self.over = true;
+        Ok(())
+    }
     fn reset(&mut self) -> Observation {
         let heading = if self.config.random_start_heading {
             Heading::ALL[self.rng.below(Heading::ALL.len() as u64) as usize]
