@@ -5,6 +5,7 @@
 #![deny(missing_docs)]
 
 pub mod experiment;
+pub mod firmata_session;
 pub mod learn;
 pub mod link;
 pub mod onboard;

@@ -1,0 +1,302 @@
+//! A Firmata session over the in-process emulated ATmega328P running the committed
+//! io-server-firmata image: the handshake, analog reporting of a voltage the test sets, a servo
+//! pulse seen on the pin, digital writes and reads, and garbage on the link counted, not fatal.
+
+use std::path::PathBuf;
+use std::time::Duration;
+use tether_bridge::firmata_session::{FirmataConfig, FirmataSession, FirmataSessionError};
+use tether_bridge::link::{EmulatedLink, Link, LinkError, LinkProfile};
+use tether_emulator::board::{Pin, PinEdge, PortName};
+use tether_protocol::firmata::PinMode;
+
+const IMAGE: &str = "firmware/images/atmega328p/io-server-firmata.elf";
+/// The chip's clock, for pulse widths from edge cycles.
+const CYCLES_PER_US: f64 = 16.0;
+/// Servo edges come at the interrupt's latency: io-server's tests allow 2 us.
+const SERVO_TOLERANCE_US: f64 = 2.0;
+
+fn image() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(IMAGE)
+}
+
+fn open() -> FirmataSession<EmulatedLink> {
+    let link =
+        EmulatedLink::open_image(image(), LinkProfile::Uart, 1).expect("the committed image loads");
+    FirmataSession::open(link, FirmataConfig::default()).expect("handshake")
+}
+
+/// The ADC reading for `volts` against a 5 V reference.
+fn adc_counts(volts: f64) -> f64 {
+    (volts / 5.0 * 1023.0).min(1023.0)
+}
+
+#[test]
+fn handshake_takes_the_boot_reports() {
+    let s = open();
+    let info = s.info();
+    assert_eq!(info.protocol, (2, 5));
+    assert_eq!(info.firmware, "io-server-firmata");
+    assert_eq!(info.firmware_version, (2, 5));
+    // The reports came by themselves right after reset: no query was needed.
+    assert!(
+        s.link().now() < Duration::from_millis(50),
+        "{:?}",
+        s.link().now()
+    );
+    assert_eq!(s.stats().bytes_written, 0, "nothing asked");
+    assert_eq!(s.stats().malformed, 0);
+    assert_eq!(
+        s.link().baud(),
+        Some(57_143),
+        "UBRR0 34 with U2X0 at 16 MHz"
+    );
+}
+
+#[test]
+fn handshake_asks_when_the_boot_reports_were_missed() {
+    let mut link = EmulatedLink::open_image(image(), LinkProfile::Uart, 1).expect("image");
+    // Let the boot reports come and go, as on a board that did not reset when the port opened.
+    link.pause(Duration::from_millis(100));
+    link.discard_input().expect("discard");
+    let config = FirmataConfig {
+        version_wait: Duration::from_millis(100),
+        ..FirmataConfig::default()
+    };
+    let s = FirmataSession::open(link, config).expect("handshake by query");
+    assert_eq!(s.info().firmware, "io-server-firmata");
+    assert!(s.stats().bytes_written > 0, "it asked");
+}
+
+#[test]
+fn no_firmata_board_is_a_typed_error() {
+    // io-server speaks tether's protocol at another baud: what arrives is no Firmata report.
+    let link = EmulatedLink::open_image(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../firmware/images/atmega328p/io-server-alice.elf"),
+        LinkProfile::Uart,
+        1,
+    )
+    .expect("image");
+    let config = FirmataConfig {
+        version_wait: Duration::from_millis(50),
+        handshake_timeout: Duration::from_millis(300),
+        ..FirmataConfig::default()
+    };
+    match FirmataSession::open(link, config) {
+        Err(FirmataSessionError::NoHandshake { asked, .. }) => assert!(asked >= 1),
+        other => panic!("{:?}", other.map(|s| s.info().clone())),
+    }
+}
+
+#[test]
+fn analog_read_follows_the_voltage() {
+    let mut s = open();
+    s.link_mut()
+        .board_mut()
+        .set_adc_voltage(2, 3.3)
+        .expect("ADC2");
+    let v = s.analog_read(2).expect("a report of A2");
+    assert!(
+        (f64::from(v) - adc_counts(3.3)).abs() <= 1.0,
+        "3.3 V read as {v}"
+    );
+    s.link_mut()
+        .board_mut()
+        .set_adc_voltage(2, 1.0)
+        .expect("ADC2");
+    s.sampling_interval(50).expect("interval");
+    // The next report may have been sampled before the change; the one after is the new voltage.
+    s.analog_read(2).expect("report");
+    let v = s.analog_read(2).expect("report");
+    assert!(
+        (f64::from(v) - adc_counts(1.0)).abs() <= 1.0,
+        "1.0 V read as {v}"
+    );
+    assert_eq!(s.latest_analog(2), Some(v));
+    // Off: no more reports, so a poll reads nothing new for A2.
+    s.report_analog(2, false).expect("off");
+    s.poll(Duration::from_millis(60)).expect("poll");
+    assert_eq!(
+        s.poll(Duration::from_millis(200)).expect("poll"),
+        0,
+        "reports after turning them off"
+    );
+    assert_eq!(s.stats().malformed, 0);
+}
+
+#[test]
+fn servo_write_sets_the_pulse_width() {
+    const PIN: u8 = 9; // D9 = PB1
+    let mut s = open();
+    s.servo_config(PIN, 544, 2400).expect("servo config");
+    s.servo_write(PIN, 90).expect("servo write");
+    s.poll(Duration::from_millis(50))
+        .expect("past the frame the write lands in");
+    let mut edges: Vec<PinEdge> = Vec::new();
+    s.link_mut().board_mut().drain_pin_edges(&mut edges);
+    edges.clear();
+    s.poll(Duration::from_millis(100))
+        .expect("five 20 ms frames");
+    s.link_mut().board_mut().drain_pin_edges(&mut edges);
+    let d9 = Pin::new(PortName::B, 1);
+    let mut rise = None;
+    let mut widths = Vec::new();
+    for e in edges.iter().filter(|e| e.pin == d9) {
+        match (e.high, rise) {
+            (true, _) => rise = Some(e.cycle),
+            (false, Some(r)) => {
+                widths.push((e.cycle - r) as f64 / CYCLES_PER_US);
+                rise = None;
+            }
+            (false, None) => {}
+        }
+    }
+    let want = 544.0 + (2400.0 - 544.0) / 2.0;
+    assert!(
+        (4..=6).contains(&widths.len()),
+        "{} pulses in 100 ms",
+        widths.len()
+    );
+    for w in &widths {
+        assert!(
+            (w - want).abs() <= SERVO_TOLERANCE_US,
+            "pulse {w} us, want {want} us"
+        );
+    }
+    assert_eq!(s.pin_state(PIN).expect("pin state").0, PinMode::Servo);
+}
+
+#[test]
+fn digital_write_and_read_back() {
+    let d13 = Pin::new(PortName::B, 5);
+    let mut s = open();
+    s.set_pin_mode(13, PinMode::Output).expect("mode");
+    s.digital_write(13, true).expect("write");
+    s.poll(Duration::from_millis(5)).expect("poll");
+    assert_eq!(
+        s.link().board().pin_level(d13).ok(),
+        Some(true),
+        "D13 high on the pin"
+    );
+    assert_eq!(
+        s.pin_state(13).expect("state"),
+        (PinMode::Output, 1),
+        "D13 high by pin state"
+    );
+    s.write_port(1, 0).expect("port write");
+    s.poll(Duration::from_millis(5)).expect("poll");
+    assert_eq!(s.link().board().pin_level(d13).ok(), Some(false), "D13 low");
+    assert_eq!(s.pin_state(13).expect("state").1, 0);
+
+    // An input with the pull-up reads high; an outside low on it reads low.
+    s.set_pin_mode(4, PinMode::InputPullup).expect("mode");
+    assert!(s.digital_read(4).expect("read D4"), "D4 pulled up");
+    s.link_mut()
+        .board_mut()
+        .set_pin(Pin::new(PortName::D, 4), false)
+        .expect("drive PD4");
+    s.poll(Duration::from_millis(20))
+        .expect("the change's report");
+    assert!(!s.digital_read(4).expect("read D4"), "D4 driven low");
+    assert_eq!(s.stats().malformed, 0);
+}
+
+#[test]
+fn capabilities_and_mapping() {
+    let mut s = open();
+    let caps = s.capabilities().expect("capabilities");
+    assert_eq!(caps.len(), 20);
+    assert_eq!(caps.resolution(9, PinMode::Servo), Some(14));
+    assert_eq!(caps.resolution(14, PinMode::Analog), Some(10));
+    let map = s.analog_mapping().expect("mapping");
+    assert_eq!(map.pin_of_channel(0), Some(14));
+}
+
+/// A link that hands the host `garbage` before the next bytes the board sends: malformed
+/// input as a noisy wire or a wrong firmware produces it.
+struct Noisy {
+    inner: EmulatedLink,
+    garbage: Vec<u8>,
+}
+
+impl Link for Noisy {
+    fn read(&mut self, buf: &mut [u8], timeout: Duration) -> Result<usize, LinkError> {
+        if self.garbage.is_empty() {
+            return self.inner.read(buf, timeout);
+        }
+        let n = self.garbage.len().min(buf.len());
+        buf[..n].copy_from_slice(&self.garbage[..n]);
+        self.garbage.drain(..n);
+        Ok(n)
+    }
+    fn write(&mut self, bytes: &[u8]) -> Result<(), LinkError> {
+        self.inner.write(bytes)
+    }
+    fn now(&self) -> Duration {
+        self.inner.now()
+    }
+    fn pause(&mut self, duration: Duration) {
+        self.inner.pause(duration)
+    }
+    fn discard_input(&mut self) -> Result<(), LinkError> {
+        self.inner.discard_input()
+    }
+    fn reopen(&mut self) -> Result<(), LinkError> {
+        self.inner.reopen()
+    }
+    fn describe(&self) -> String {
+        self.inner.describe()
+    }
+    fn baud(&self) -> Option<u32> {
+        self.inner.baud()
+    }
+}
+
+#[test]
+fn garbage_on_the_link_is_counted_not_fatal() {
+    let inner = EmulatedLink::open_image(image(), LinkProfile::Uart, 1).expect("image");
+    let mut s = FirmataSession::open(
+        Noisy {
+            inner,
+            garbage: Vec::new(),
+        },
+        FirmataConfig::default(),
+    )
+    .expect("handshake");
+    // Stray data bytes, an unknown command, a sysex cut by an analog message that is itself
+    // cut, a port value above eight bits, an end-of-sysex outside one.
+    let junk = [
+        0x11, 0x22, 0xF1, 0x33, 0xF0, 0x79, 0x01, 0xE0, 0x91, 0x05, 0x7F, 0xF7,
+    ];
+    s.link_mut().garbage.extend_from_slice(&junk);
+    let caps = s.capabilities().expect("still answers");
+    assert_eq!(caps.len(), 20);
+    let st = s.stats();
+    assert_eq!(st.malformed, 6, "{:?}, last {:?}", st, s.last_error());
+    assert!(st.skipped >= 1, "{st:?}");
+    // And again, the same way, after the garbage.
+    assert_eq!(
+        s.analog_mapping().expect("mapping").pin_of_channel(0),
+        Some(14)
+    );
+    assert_eq!(s.stats().malformed, 6);
+}
+
+#[test]
+fn bad_arguments_are_typed_errors() {
+    let mut s = open();
+    assert!(matches!(
+        s.report_analog(16, true),
+        Err(FirmataSessionError::Encode { .. })
+    ));
+    assert!(matches!(
+        s.set_pin_mode(128, PinMode::Output),
+        Err(FirmataSessionError::Encode { .. })
+    ));
+    assert!(matches!(
+        s.servo_write(9, 20_000),
+        Err(FirmataSessionError::Encode { .. })
+    ));
+}
