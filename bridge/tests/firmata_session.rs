@@ -300,3 +300,74 @@ fn bad_arguments_are_typed_errors() {
         Err(FirmataSessionError::Encode { .. })
     ));
 }
+
+/// Runs the `tether` binary from the repository root: (success, stdout, stderr).
+fn tether(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_tether"))
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .args(args)
+        .env_remove("RUST_BACKTRACE")
+        .env_remove("RUST_LIB_BACKTRACE")
+        .output()
+        .expect("run tether");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+const FIRMATA_DEVICE: &str = "emulated:atmega328p:firmware/images/atmega328p/io-server-firmata.elf";
+
+#[test]
+fn cli_identify_speaks_firmata() {
+    let (ok, out, err) = tether(&[
+        "identify",
+        "--protocol",
+        "firmata",
+        "--device",
+        FIRMATA_DEVICE,
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("firmware   io-server-firmata 2.5"), "{out}");
+    assert!(out.contains("protocol   Firmata 2.5"), "{out}");
+    assert!(out.contains("pins       20"), "{out}");
+    assert!(out.contains("analog     14 15 16 17 18 19"), "{out}");
+    assert!(out.contains("pwm        3 5 6 11"), "{out}");
+    assert!(out.contains("0 malformed"), "{out}");
+    // Without --protocol it is tether's handshake, which a Firmata board does not answer.
+    let (ok, _, err) = tether(&["identify", "--device", FIRMATA_DEVICE]);
+    assert!(!ok);
+    assert!(err.contains("no Identity"), "{err}");
+}
+
+#[test]
+fn cli_monitor_speaks_firmata() {
+    let args = [
+        "monitor",
+        "--protocol",
+        "firmata",
+        "--count",
+        "3",
+        "--interval-ms",
+        "50",
+        "--device",
+        FIRMATA_DEVICE,
+    ];
+    let (ok, out, err) = tether(&args);
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 4, "{out}");
+    assert!(
+        lines[0].starts_with("io-server-firmata (Firmata) on emulated:"),
+        "{out}"
+    );
+    assert!(
+        lines[3].contains("analog [A0 0, A1 0, A2 0, A3 0, A4 0, A5 0]"),
+        "{out}"
+    );
+    assert!(
+        lines[3].contains("ports [00000000 00000000 00000000]"),
+        "{out}"
+    );
+}

@@ -1,5 +1,6 @@
 //! `tether identify`: what the device says it is.
 use super::device::DeviceArgs;
+use super::firmata::{self, Protocol};
 use anyhow::Result;
 use tether_bridge::session::{Session, SessionConfig};
 use tether_protocol::message::caps;
@@ -16,11 +17,18 @@ use tether_protocol::message::caps;
 pub struct Cmd {
     #[command(flatten)]
     device: DeviceArgs,
+    /// The board's wire protocol: tether, or firmata (StandardFirmata; --port then runs at 57600
+    /// baud unless --baud says otherwise, and the pins' modes are listed).
+    #[arg(long, value_enum, default_value_t)]
+    protocol: Protocol,
 }
 
 impl Cmd {
     /// Run it.
     pub fn run(self) -> Result<()> {
+        if self.protocol == Protocol::Firmata {
+            return firmata::identify(&self.device);
+        }
         let link = self.device.open()?;
         let session = Session::open(link, SessionConfig::default())?;
         let i = session.info();

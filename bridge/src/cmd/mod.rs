@@ -5,6 +5,7 @@ mod budget;
 mod device;
 mod emulate;
 mod eval;
+mod firmata;
 mod identify;
 mod monitor;
 mod ping;

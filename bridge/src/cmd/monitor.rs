@@ -1,5 +1,6 @@
 //! `tether monitor`: live sensor readings and encoder counts.
 use super::device::DeviceArgs;
+use super::firmata::{self, Protocol};
 use anyhow::Result;
 use std::io::{IsTerminal, Write};
 use std::time::Duration;
@@ -21,11 +22,19 @@ pub struct Cmd {
     /// Stop after this many readings (0: until interrupted).
     #[arg(long, default_value_t = 0)]
     count: u64,
+    /// The board's wire protocol: tether, or firmata (StandardFirmata; --port then runs at 57600
+    /// baud unless --baud says otherwise): every analog channel and digital port from the
+    /// board's reports instead of Observe.
+    #[arg(long, value_enum, default_value_t)]
+    protocol: Protocol,
 }
 
 impl Cmd {
     /// Run it.
     pub fn run(self) -> Result<()> {
+        if self.protocol == Protocol::Firmata {
+            return firmata::monitor(&self.device, self.interval_ms, self.count);
+        }
         let link = self.device.open()?;
         let mut session = Session::open(link, SessionConfig::default())?;
         let in_place = std::io::stdout().is_terminal();

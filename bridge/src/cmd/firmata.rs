@@ -1,0 +1,136 @@
+//! `--protocol firmata`: identify and monitor a board that runs StandardFirmata (or
+//! io-server-firmata) through [`FirmataSession`], for the commands that also speak tether's own
+//! protocol.
+use super::device::DeviceArgs;
+use anyhow::Result;
+use std::io::{IsTerminal, Write};
+use std::time::Duration;
+use tether_bridge::firmata_session::{FIRMATA_BAUD, FirmataConfig, FirmataSession};
+use tether_bridge::link::{DEFAULT_BAUD, DeviceSpec, Link};
+use tether_protocol::firmata::PinMode;
+
+/// Which wire protocol the board speaks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Protocol {
+    /// tether's own (io-server, compact-q, ...).
+    #[default]
+    Tether,
+    /// Firmata 2.x (StandardFirmata at 57600 baud, io-server-firmata).
+    Firmata,
+}
+
+/// Modes `identify` lists pins by, with their names.
+const MODES: [(PinMode, &str); 6] = [
+    (PinMode::Output, "digital"),
+    (PinMode::Analog, "analog"),
+    (PinMode::Pwm, "pwm"),
+    (PinMode::Servo, "servo"),
+    (PinMode::InputPullup, "pullup"),
+    (PinMode::I2c, "i2c"),
+];
+/// Pins in a Firmata digital port.
+const PORT_PINS: usize = 8;
+
+/// Opens the device and does the Firmata handshake. A --port left at tether's default baud
+/// rate runs at Firmata's 57600 instead; any other --baud is used as given.
+fn open(device: &DeviceArgs) -> Result<FirmataSession<Box<dyn Link>>> {
+    let link = match (&device.port, &device.device) {
+        (Some(path), None) if device.baud == DEFAULT_BAUD => DeviceSpec::Port {
+            path: path.clone(),
+            baud: FIRMATA_BAUD,
+        }
+        .open()?,
+        _ => device.open()?,
+    };
+    Ok(FirmataSession::open(link, FirmataConfig::default())?)
+}
+
+/// `tether identify --protocol firmata`: the version reports and the pins' modes.
+pub fn identify(device: &DeviceArgs) -> Result<()> {
+    let mut s = open(device)?;
+    let caps = s.capabilities()?;
+    let i = s.info().clone();
+    println!("device     {}", s.link().describe());
+    println!(
+        "firmware   {} {}.{}",
+        i.firmware, i.firmware_version.0, i.firmware_version.1
+    );
+    println!("protocol   Firmata {}.{}", i.protocol.0, i.protocol.1);
+    println!("pins       {}", caps.len());
+    for (mode, name) in MODES {
+        let pins: Vec<String> = (0..caps.len())
+            .filter(|&p| caps.resolution(p, mode).is_some())
+            .map(|p| p.to_string())
+            .collect();
+        if !pins.is_empty() {
+            println!("{name:<10} {}", pins.join(" "));
+        }
+    }
+    let st = s.stats();
+    println!(
+        "link       {} bytes read, {} malformed messages dropped",
+        st.bytes_read, st.malformed
+    );
+    Ok(())
+}
+
+/// `tether monitor --protocol firmata`: every analog channel and digital port, from the board's
+/// reports, every `interval_ms` (0 `count`: until interrupted).
+pub fn monitor(device: &DeviceArgs, interval_ms: u64, count: u64) -> Result<()> {
+    let mut s = open(device)?;
+    let map = s.analog_mapping()?;
+    let channels: Vec<u8> = map.channels.iter().flatten().copied().collect();
+    let ports = map.channels.len().div_ceil(PORT_PINS);
+    for &c in &channels {
+        s.report_analog(c, true)?;
+    }
+    for port in 0..ports {
+        s.report_digital(u8::try_from(port)?, true)?;
+    }
+    let in_place = std::io::stdout().is_terminal();
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "{} (Firmata) on {}",
+        s.info().firmware,
+        s.link().describe()
+    )?;
+    let start = s.link().now();
+    let mut n = 0u64;
+    while count == 0 || n < count {
+        s.poll(Duration::from_millis(interval_ms))?;
+        let analog: Vec<String> = channels
+            .iter()
+            .map(|&c| match s.latest_analog(c) {
+                Some(v) => format!("A{c} {v}"),
+                None => format!("A{c} -"),
+            })
+            .collect();
+        let digital: Vec<String> = (0..ports)
+            .map(
+                |p| match u8::try_from(p).ok().and_then(|p| s.latest_port(p)) {
+                    Some(bits) => format!("{bits:08b}"),
+                    None => "--------".to_owned(),
+                },
+            )
+            .collect();
+        let line = format!(
+            "t {:>9.3} s  analog [{}]  ports [{}]  malformed {}",
+            s.link().now().saturating_sub(start).as_secs_f64(),
+            analog.join(", "),
+            digital.join(" "),
+            s.stats().malformed,
+        );
+        if in_place {
+            write!(out, "\r\x1b[K{line}")?;
+        } else {
+            writeln!(out, "{line}")?;
+        }
+        out.flush()?;
+        n += 1;
+    }
+    if in_place {
+        writeln!(out)?;
+    }
+    Ok(())
+}
