@@ -371,3 +371,77 @@ fn cli_monitor_speaks_firmata() {
         "{out}"
     );
 }
+
+#[test]
+fn cli_ping_is_a_version_query_round_trip() {
+    let args = [
+        "ping",
+        "--protocol",
+        "firmata",
+        "--count",
+        "10",
+        "--device",
+        FIRMATA_DEVICE,
+    ];
+    let (ok, out, err) = tether(&args);
+    assert!(ok, "{err}");
+    assert!(out.contains("10 version queries to emulated:"), "{out}");
+    assert!(out.contains("0 failed (Firmata has no ping)"), "{out}");
+    // 4 bytes at 57143 baud: 0.700 ms; the firmware adds a little.
+    assert!(out.contains("wire limit  0.700 ms"), "{out}");
+    let median: f64 = out
+        .split("median ")
+        .nth(1)
+        .and_then(|r| r.split(" ms").next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!((0.7..1.5).contains(&median), "median {median} ms");
+}
+
+/// `tether emulate --pty` running io-server-firmata in real time, killed when dropped.
+struct PtyEmulator {
+    child: std::process::Child,
+    pty: String,
+}
+
+impl PtyEmulator {
+    fn start() -> Self {
+        use std::io::BufRead;
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_tether"))
+            // 5 minutes of emulated time at most: the run ends even if the test is killed.
+            .args(["emulate", "--pty", "--max-cycles", "4800000000", "--image"])
+            .arg(image())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("tether emulate");
+        let stderr = child.stderr.take().expect("stderr");
+        let mut line = String::new();
+        std::io::BufReader::new(stderr)
+            .read_line(&mut line)
+            .expect("the pty line");
+        let pty = line
+            .trim()
+            .strip_prefix("tether: USART0 on ")
+            .unwrap_or_else(|| panic!("{line:?}"))
+            .to_owned();
+        Self { child, pty }
+    }
+}
+
+impl Drop for PtyEmulator {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+#[test]
+fn cli_identify_over_a_pty_with_the_real_serial_code() {
+    // TtyLink, as for a real port: the boot reports or, if they were missed, the queries.
+    let emu = PtyEmulator::start();
+    let (ok, out, err) = tether(&["identify", "--protocol", "firmata", "--port", &emu.pty]);
+    assert!(ok, "{err}");
+    assert!(out.contains("firmware   io-server-firmata 2.5"), "{out}");
+    assert!(out.contains("servo      2 3 4"), "{out}");
+}

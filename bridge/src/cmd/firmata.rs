@@ -2,11 +2,13 @@
 //! io-server-firmata) through [`FirmataSession`], for the commands that also speak tether's own
 //! protocol.
 use super::device::DeviceArgs;
-use anyhow::Result;
+use anyhow::{Result, bail};
 use std::io::{IsTerminal, Write};
 use std::time::Duration;
-use tether_bridge::firmata_session::{FIRMATA_BAUD, FirmataConfig, FirmataSession};
-use tether_bridge::link::{DEFAULT_BAUD, DeviceSpec, Link};
+use tether_bridge::firmata_session::{
+    FIRMATA_BAUD, FirmataConfig, FirmataSession, ROUND_TRIP_BYTES,
+};
+use tether_bridge::link::{DEFAULT_BAUD, DeviceSpec, Link, byte_time};
 use tether_protocol::firmata::PinMode;
 
 /// Which wire protocol the board speaks.
@@ -133,4 +135,60 @@ pub fn monitor(device: &DeviceArgs, interval_ms: u64, count: u64) -> Result<()> 
         writeln!(out)?;
     }
     Ok(())
+}
+
+/// `tether ping --protocol firmata`: Firmata has no ping, so each round trip is a protocol
+/// version query and its answer (1 byte out, 3 back), next to those 4 bytes' time on the wire.
+pub fn ping(device: &DeviceArgs, count: u32) -> Result<()> {
+    let mut s = open(device)?;
+    let mut rtts = Vec::with_capacity(count as usize);
+    let mut failed = 0u32;
+    for _ in 0..count {
+        match s.round_trip() {
+            Ok(rtt) => rtts.push(rtt),
+            Err(e) => {
+                failed += 1;
+                eprintln!("tether: {e}");
+            }
+        }
+    }
+    if rtts.is_empty() {
+        bail!("no version query of {count} was answered");
+    }
+    rtts.sort();
+    let last = rtts.len() - 1;
+    let pick = |q: f64| rtts[(last as f64 * q).round() as usize];
+    let baud = s.link().baud().unwrap_or(FIRMATA_BAUD);
+    let wire = byte_time(f64::from(baud)) * ROUND_TRIP_BYTES as u32;
+    let clock = if device.device.is_some() {
+        "emulated time"
+    } else {
+        "wall time"
+    };
+    println!(
+        "{} version queries to {} ({clock}), {failed} failed (Firmata has no ping)",
+        rtts.len(),
+        s.link().describe()
+    );
+    println!(
+        "round trip  min {}  median {}  p99 {}  max {}",
+        ms(rtts[0]),
+        ms(pick(0.5)),
+        ms(pick(0.99)),
+        ms(rtts[last])
+    );
+    println!(
+        "wire limit  {}: F9 out, F9 major minor back, at {baud} baud, 10 bit-times a byte",
+        ms(wire)
+    );
+    let st = s.stats();
+    println!(
+        "session     {} malformed messages dropped, {} bytes skipped",
+        st.malformed, st.skipped
+    );
+    Ok(())
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:.3} ms", d.as_secs_f64() * 1e3)
 }

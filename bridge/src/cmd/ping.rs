@@ -1,5 +1,6 @@
 //! `tether ping`: round trips to the device next to the wire's physical limit.
 use super::device::DeviceArgs;
+use super::firmata::{self, Protocol};
 use anyhow::{Result, bail};
 use std::time::Duration;
 use tether_bridge::link::byte_time;
@@ -20,6 +21,10 @@ pub struct Cmd {
     /// How many pings.
     #[arg(long, default_value_t = 100)]
     count: u32,
+    /// The board's wire protocol: tether, or firmata (no ping in Firmata: each round trip is a
+    /// protocol version query; --port then runs at 57600 baud unless --baud says otherwise).
+    #[arg(long, value_enum, default_value_t)]
+    protocol: Protocol,
 }
 
 impl Cmd {
@@ -27,6 +32,9 @@ impl Cmd {
     pub fn run(self) -> Result<()> {
         if self.count == 0 {
             bail!("--count must be at least 1");
+        }
+        if self.protocol == Protocol::Firmata {
+            return firmata::ping(&self.device, self.count);
         }
         let link = self.device.open()?;
         let mut session = Session::open(link, SessionConfig::default())?;

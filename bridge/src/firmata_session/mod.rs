@@ -33,6 +33,8 @@ use tether_protocol::firmata::{
 
 /// The baud rate StandardFirmata (and io-server-firmata) speaks.
 pub const FIRMATA_BAUD: u32 = 57_600;
+/// Bytes of a [`FirmataSession::round_trip`] on the wire: `F9` out, `F9 major minor` back.
+pub const ROUND_TRIP_BYTES: usize = 4;
 /// Bytes read from the link at a time.
 const READ_CHUNK: usize = 256;
 /// Bytes captured during a handshake for the "no version report" message.
@@ -326,6 +328,17 @@ impl<L: Link> FirmataSession<L> {
             Message::AnalogMappingResponse(map) => Ok(map),
             _ => Err(self.timeout("analog mapping query", 1)),
         }
+    }
+
+    /// One round trip, on the link's clock: a protocol version query (`F9`, 1 byte) and its
+    /// answer (`F9 major minor`, 3 bytes). Firmata has no ping; this is its shortest exchange.
+    /// One attempt, so a lost byte is a timeout rather than a slow round trip.
+    pub fn round_trip(&mut self) -> Result<Duration, FirmataSessionError> {
+        let sent = self.link.now();
+        self.send("protocol version query", &Message::ProtocolVersionQuery)?;
+        let want = |m: &Message| matches!(m, Message::ProtocolVersion { .. });
+        self.wait_for("protocol version query", want, None)?;
+        Ok(self.link.now().saturating_sub(sent))
     }
 
     /// Reads and takes in what arrives for `duration` (reports update the latest values);
