@@ -339,6 +339,10 @@ fn cli_identify_speaks_firmata() {
     let (ok, _, err) = tether(&["identify", "--device", FIRMATA_DEVICE]);
     assert!(!ok);
     assert!(err.contains("no Identity"), "{err}");
+    assert!(
+        err.contains("the board answers in Firmata: add --protocol firmata"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -438,7 +442,8 @@ impl Drop for PtyEmulator {
 
 #[test]
 fn cli_identify_over_a_pty_with_the_real_serial_code() {
-    // TtyLink, as for a real port: the boot reports or, if they were missed, the queries.
+    // TtyLink, as for a real port; `emulate --pty` resets the board when the port opens, as an
+    // Uno does, so the boot reports come (the handshake would ask if they did not).
     let emu = PtyEmulator::start();
     let (ok, out, err) = tether(&["identify", "--protocol", "firmata", "--port", &emu.pty]);
     assert!(ok, "{err}");

@@ -9,7 +9,9 @@ use tether_bridge::firmata_session::{
     FIRMATA_BAUD, FirmataConfig, FirmataSession, ROUND_TRIP_BYTES,
 };
 use tether_bridge::link::{DEFAULT_BAUD, DeviceSpec, Link, byte_time};
+use tether_bridge::session::SessionError;
 use tether_protocol::firmata::PinMode;
+use tether_protocol::firmata::constants::REPORT_VERSION;
 
 /// Which wire protocol the board speaks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -32,6 +34,18 @@ const MODES: [(PinMode, &str); 6] = [
 ];
 /// Pins in a Firmata digital port.
 const PORT_PINS: usize = 8;
+
+/// A failed tether handshake, with a hint when what came back starts with Firmata's version
+/// report (an emulated or pty board at the right rate; a real port at 115200 shows garbage).
+pub fn hint(e: SessionError) -> anyhow::Error {
+    let firmata = matches!(&e, SessionError::NoIdentity { received, .. }
+        if received.first() == Some(&REPORT_VERSION));
+    if firmata {
+        anyhow::Error::new(e).context("the board answers in Firmata: add --protocol firmata")
+    } else {
+        e.into()
+    }
+}
 
 /// Opens the device and does the Firmata handshake. A --port left at tether's default baud
 /// rate runs at Firmata's 57600 instead; any other --baud is used as given.

@@ -30,7 +30,7 @@ impl Cmd {
             return firmata::identify(&self.device);
         }
         let link = self.device.open()?;
-        let session = Session::open(link, SessionConfig::default())?;
+        let session = Session::open(link, SessionConfig::default()).map_err(firmata::hint)?;
         let i = session.info();
         let v = i.firmware_version;
         println!("device     {}", session.link().describe());

@@ -36,7 +36,7 @@ impl Cmd {
             return firmata::monitor(&self.device, self.interval_ms, self.count);
         }
         let link = self.device.open()?;
-        let mut session = Session::open(link, SessionConfig::default())?;
+        let mut session = Session::open(link, SessionConfig::default()).map_err(firmata::hint)?;
         let in_place = std::io::stdout().is_terminal();
         let mut out = std::io::stdout().lock();
         writeln!(out, "{} on {}", session.info().firmware, session.link().describe())?;

@@ -37,7 +37,7 @@ impl Cmd {
             return firmata::ping(&self.device, self.count);
         }
         let link = self.device.open()?;
-        let mut session = Session::open(link, SessionConfig::default())?;
+        let mut session = Session::open(link, SessionConfig::default()).map_err(firmata::hint)?;
         let mut rtts = Vec::with_capacity(self.count as usize);
         let mut failed = 0u32;
         let mut frames = (0usize, 0usize);
