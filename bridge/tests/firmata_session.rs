@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::time::Duration;
 use tether_bridge::firmata_session::{FirmataConfig, FirmataSession, FirmataSessionError};
-use tether_bridge::link::{EmulatedLink, Link, LinkError, LinkProfile};
+use tether_bridge::link::{EmulatedLink, FaultConfig, FaultyLink, Link, LinkError, LinkProfile};
 use tether_emulator::board::{Pin, PinEdge, PortName};
 use tether_protocol::firmata::PinMode;
 
@@ -282,6 +282,74 @@ fn garbage_on_the_link_is_counted_not_fatal() {
         Some(14)
     );
     assert_eq!(s.stats().malformed, 6);
+}
+
+#[test]
+fn random_bytes_on_the_link_are_dropped() {
+    const BYTES: usize = 20_000;
+    let inner = EmulatedLink::open_image(image(), LinkProfile::Uart, 1).expect("image");
+    let mut s = FirmataSession::open(
+        Noisy {
+            inner,
+            garbage: Vec::new(),
+        },
+        FirmataConfig::default(),
+    )
+    .expect("handshake");
+    let mut state = 0x2545_F491_4F6C_DD1Du64; // xorshift64, fixed seed: the same stream every run
+    let junk: Vec<u8> = (0..BYTES)
+        .map(|_| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 24) as u8
+        })
+        .collect();
+    let before = s.stats().bytes_read;
+    s.link_mut().garbage = junk;
+    // Read all of it before asking, so no random sysex can pass for the answer.
+    s.poll(Duration::from_millis(10)).expect("poll");
+    assert!(s.link().garbage.is_empty());
+    let st = s.stats();
+    assert!(st.malformed > 1_000, "{st:?}");
+    assert_eq!(st.bytes_read as usize, before as usize + BYTES, "{st:?}");
+    assert_eq!(s.capabilities().expect("still answers").len(), 20);
+    assert_eq!(
+        s.info().firmware,
+        "io-server-firmata",
+        "the handshake's info stays"
+    );
+}
+
+#[test]
+fn a_faulty_wire_costs_retries_not_the_session() {
+    let inner = EmulatedLink::open_image(image(), LinkProfile::Uart, 1).expect("image");
+    let faults = FaultConfig {
+        drop: 0.01,
+        corrupt: 0.01,
+        duplicate: 0.01,
+        ..FaultConfig::none(7)
+    };
+    let config = FirmataConfig {
+        timeout: Duration::from_millis(50),
+        retries: 5,
+        ..FirmataConfig::default()
+    };
+    let mut s = FirmataSession::open(FaultyLink::new(inner, faults), config).expect("handshake");
+    s.set_pin_mode(13, PinMode::Output).expect("mode");
+    let mut answered = 0;
+    for _ in 0..30 {
+        if s.pin_state(13).is_ok() {
+            answered += 1;
+        }
+    }
+    let st = s.stats();
+    assert!(answered >= 25, "{answered} of 30 answered: {st:?}");
+    assert!(
+        st.malformed > 0 && st.retries > 0,
+        "the faults showed: {st:?}"
+    );
+    println!("{answered} of 30 pin state queries answered through 1 % faults: {st:?}");
 }
 
 #[test]

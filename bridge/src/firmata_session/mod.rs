@@ -281,12 +281,17 @@ impl<L: Link> FirmataSession<L> {
     /// what has arrived. Firmata reports input pins only; an output reads low.
     pub fn digital_read(&mut self, pin: u8) -> Result<bool, FirmataSessionError> {
         let port = pin / PORT_PINS;
-        if !bit(self.digital_on, port) {
+        let fresh = !bit(self.digital_on, port);
+        if fresh {
             self.report_digital(port, true)?;
+        }
+        if fresh || self.latest_port(port).is_none() {
+            // Turning reporting on makes the board send the port's levels now.
             let want = |m: &Message| matches!(m, Message::DigitalIo { port: p, .. } if *p == port);
             self.wait_for("digital read", want, None)?;
+        } else {
+            self.poll(Duration::ZERO)?;
         }
-        self.poll(Duration::ZERO)?;
         match self.latest_port(port) {
             Some(pins) => Ok(pins & (1 << (pin % PORT_PINS)) != 0),
             None => Err(self.timeout("digital read", 1)),
