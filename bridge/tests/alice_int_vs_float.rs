@@ -17,7 +17,7 @@ fn minutes(env: &mut dyn Env, learner: &mut dyn Learner, count: usize, learn: bo
     for _ in 0..count {
         let mut sum = 0.0;
         for _ in 0..CYCLES_PER_MINUTE {
-            let action = if learn { learner.select(state).unwrap() } else { learner.greedy(state).unwrap() };
+            let action = if learn { learner.select(state).unwrap() } else { learner.exploit(state).unwrap() };
             let step = env.step(action).unwrap();
             let next = step.observation.discrete().unwrap();
             if learn {

@@ -67,13 +67,22 @@ uint8_t cq_greedy(uint8_t s)
 {
     uint8_t base = CQ_ROW(s);
     uint8_t best = 0u;
+    uint8_t ties = 1u;
     uint8_t v = cq_q[base];
-    if (cq_q[base + 1u] > v) {
-        best = 1u;
-        v = cq_q[base + 1u];
+    uint8_t a;
+    for (a = 1u; a < CQ_ACTIONS; a++) {
+        if (cq_q[base + a] > v) {
+            best = a;
+            v = cq_q[base + a];
+            ties = 1u;
+        } else if (cq_q[base + a] == v) {
+            ties++;
+        }
     }
-    if (cq_q[base + 2u] > v) {
-        best = 2u;
+    /* No single best action (a state never learned has all its cells equal): choose as while learning,
+     * so the robot does not push one way for ever where the table knows nothing. */
+    if (ties > 1u) {
+        return cq_select(s);
     }
     return best;
 }

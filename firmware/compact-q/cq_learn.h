@@ -66,7 +66,8 @@ void cq_table_init(void);
 /** Roulette selection in state `s` (draws 1 or more PRNG numbers: a draw
  *  is masked with the smallest 2^k - 1 >= T - 1 and redrawn while >= T). */
 uint8_t cq_select(uint8_t s);
-/** The first action with the largest cell in state `s` (no PRNG draw). */
+/** Exploiting in state `s`: the action with the largest cell (no PRNG draw)
+ *  when one is largest; when the largest is shared, cq_select(s) instead. */
 uint8_t cq_greedy(uint8_t s);
 /** The update of Q(x, a) after reward `r` (-1, 0, +1) and next state `y`. */
 void cq_update(uint8_t x, uint8_t a, int8_t r, uint8_t y);

@@ -37,7 +37,7 @@ pub fn evaluate(
         let (mut length, mut ret) = (0u64, 0.0);
         let success = loop {
             let action = if greedy {
-                learner.greedy(state)?
+                learner.exploit(state)?
             } else {
                 learner.select(state)?
             };

@@ -326,6 +326,17 @@ impl Learner for CompactQ {
         check_bounds(self.shape(), state, None)?;
         Ok(self.first_max(state))
     }
+    fn exploit(&mut self, state: usize) -> Result<usize, LearnError> {
+        check_bounds(self.shape(), state, None)?;
+        // As the firmware's cq_greedy: the largest cell when one is largest, else roulette (a state the
+        // table knows nothing of is not pushed one way for ever).
+        let row = self.row(state);
+        let top = row.iter().copied().max().unwrap_or(0);
+        if row.iter().filter(|&&q| q == top).count() > 1 {
+            return Ok(self.roulette(state));
+        }
+        Ok(self.first_max(state))
+    }
     fn learn(&mut self, t: &Transition) -> Result<(), LearnError> {
         check_bounds(self.shape(), t.state, Some(t.action))?;
         check_bounds(self.shape(), t.next_state, None)?;
@@ -503,6 +514,21 @@ mod tests {
         assert_eq!(m.cells(), l.cells());
         assert_eq!(m.rng(), l.rng());
         assert_eq!(m.select(4).unwrap(), l.select(4).unwrap());
+    }
+
+    #[test]
+    fn exploit_is_greedy_unless_the_best_is_shared_then_roulette_as_the_firmware() {
+        let mut l = CompactQ::paper(5);
+        l.cells[3..6].copy_from_slice(&[5, 9, 7]);
+        let before = l.rng();
+        assert_eq!(l.exploit(1).unwrap(), 1);
+        assert_eq!(l.rng(), before, "a single best action draws nothing");
+        // A row the table knows nothing of: the same draw and choice as roulette selection.
+        let mut twin = l.clone();
+        let chosen: Vec<usize> = (0..20).map(|_| l.exploit(0).unwrap()).collect();
+        let rolled: Vec<usize> = (0..20).map(|_| twin.select(0).unwrap()).collect();
+        assert_eq!(chosen, rolled);
+        assert!(chosen.iter().any(|&a| a != 0), "ties are not all broken towards forward: {chosen:?}");
     }
 
     #[test]

@@ -43,6 +43,12 @@ pub trait Learner: Send + std::fmt::Debug {
     fn select(&mut self, state: usize) -> Result<usize, LearnError>;
     /// The action the learned policy takes in `state` (exploiting, no exploration).
     fn greedy(&self, state: usize) -> Result<usize, LearnError>;
+    /// The action to take in `state` when exploiting what was learned (a test phase): the greedy one,
+    /// unless the learner breaks ties its own way (compact-q chooses by roulette where no single action
+    /// is best, as its firmware does). Draws from the learner's generator only in such a case.
+    fn exploit(&mut self, state: usize) -> Result<usize, LearnError> {
+        self.greedy(state)
+    }
     /// Learn from one transition.
     fn learn(&mut self, t: &Transition) -> Result<(), LearnError>;
     /// `action` was taken in `state` without learning from it (an evaluation step, after
