@@ -5,7 +5,7 @@
 #   make -C firmware test     the C protocol library's and crawler-q's learner's host tests
 # AVR programs need avr-gcc; PIC C programs need the cached sdcc pic14 (tools/build-sdcc-pic14.sh).
 AVR_PROGRAMS  := io-server io-server-firmata crawler-q
-PIC_PROGRAMS  := pic14/hello pic14/table1
+PIC_PROGRAMS  := pic14/hello pic14/table1 float-q
 # Built for both MCUs: `check` covers both images, `size` the AVR one.
 BOTH_PROGRAMS := compact-q
 PROGRAMS      := $(AVR_PROGRAMS) $(PIC_PROGRAMS) $(BOTH_PROGRAMS)

@@ -39,6 +39,11 @@
 
 /** The Q-table. */
 extern uint8_t cq_q[CQ_CELLS];
+/** The table as QTableRead, PolicySave and PolicyLoad carry it (cq_main.c): here one byte per
+ *  cell; another learner on the same main loop (firmware/float-q) gives its own. */
+#define CQ_TABLE_BYTES CQ_CELLS
+#define cq_table_byte(i) (cq_q[(i)])
+#define cq_table_set_byte(i, v) (cq_q[(i)] = (v))
 /** Learner parameters, in LearnParams' order (protocol/src/message.rs) and
  *  the EEPROM's (cq_eeprom.h): one array, so that saving and loading them is
  *  a loop. */

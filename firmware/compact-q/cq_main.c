@@ -36,8 +36,14 @@
  */
 #include <stdint.h>
 
+/* Another learner on this main loop (firmware/float-q) names its own header, which gives the
+ * learner's interface of cq_learn.h, the EEPROM layout of cq_eeprom.h and the firmware's name. */
+#ifdef CQ_LEARNER_HEADER
+#include CQ_LEARNER_HEADER
+#else
 #include "cq_eeprom.h"
 #include "cq_learn.h"
+#endif
 #include "cq_wire.h"
 #include "hal.h"
 
@@ -69,7 +75,11 @@
 #define VERSION_MAJOR 0u
 #define VERSION_MINOR 1u
 #define VERSION_PATCH 0u
-#define NAME_LEN 9u
+#ifndef CQ_NAME_LEN
+#define CQ_NAME_LEN 9u
+#define CQ_NAME {'c', 'o', 'm', 'p', 'a', 'c', 't', '-', 'q'}
+#endif
+#define NAME_LEN CQ_NAME_LEN
 /* LEARNER | EEPROM_POLICY | REWARD_STATS. */
 #define CAPABILITIES 0x0038u
 /* Varint groups. */
@@ -100,7 +110,7 @@
 #define MODE_LEARN 1u
 #define MODE_EXPLOIT 2u
 
-static const char name[NAME_LEN] = {'c', 'o', 'm', 'p', 'a', 'c', 't', '-', 'q'};
+static const char name[NAME_LEN] = CQ_NAME;
 
 /* Kept extern (not static) so the emulator tests find them in the map. */
 uint8_t cq_mode;
@@ -330,8 +340,8 @@ static void policy_save(uint8_t seq)
     hal_ee_write(CQ_EE_PERIOD + 1u, (uint8_t)(cq_period_ms >> 8));
     hal_ee_write(CQ_EE_RAND, cq_rand_lo);
     hal_ee_write(CQ_EE_RAND + 1u, cq_rand_hi);
-    for (i = 0; i < CQ_CELLS; i++) {
-        hal_ee_write((uint8_t)(CQ_EE_CELLS + i), cq_q[i]);
+    for (i = 0; i < CQ_TABLE_BYTES; i++) {
+        hal_ee_write((uint8_t)(CQ_EE_CELLS + i), cq_table_byte(i));
     }
     hal_ee_write(CQ_EE_MAGIC_ADDR, CQ_EE_MAGIC);
     /* The read waits for the last write to finish: Ack means the policy is in EEPROM. */
@@ -365,8 +375,8 @@ static void policy_load(uint8_t seq)
         cq_rand_lo = (uint8_t)CQ_RAND_ZERO_SEED;
         cq_rand_hi = (uint8_t)(CQ_RAND_ZERO_SEED >> 8);
     }
-    for (i = 0; i < CQ_CELLS; i++) {
-        cq_q[i] = hal_ee_read((uint8_t)(CQ_EE_CELLS + i));
+    for (i = 0; i < CQ_TABLE_BYTES; i++) {
+        cq_table_set_byte(i, hal_ee_read((uint8_t)(CQ_EE_CELLS + i)));
     }
     restart_cycle(MODE_LEARN);
     reply_ack(seq);
@@ -382,20 +392,20 @@ static void qtable_read(uint8_t seq)
         reply_error(seq, E_UNDECODABLE);
         return;
     }
-    if (offset > CQ_CELLS || len > QTABLE_CHUNK_CAP) {
+    if (offset > CQ_TABLE_BYTES || len > QTABLE_CHUNK_CAP) {
         reply_error(seq, E_OUT_OF_RANGE);
         return;
     }
-    left = (uint8_t)(CQ_CELLS - (uint8_t)offset);
+    left = (uint8_t)(CQ_TABLE_BYTES - (uint8_t)offset);
     if (len > left) {
         len = left;
     }
     cq_begin(seq, K_QTABLE_CHUNK);
     cq_put_u16(offset);
-    cq_put_u16(CQ_CELLS);
+    cq_put_u16(CQ_TABLE_BYTES);
     cq_put_u8(len);
     for (i = 0; i < len; i++) {
-        cq_put_u8(cq_q[(uint8_t)offset + i]);
+        cq_put_u8(cq_table_byte((uint8_t)offset + i));
     }
     cq_send();
 }

@@ -1,0 +1,22 @@
+/*
+ * fq_pic16f877.c - float-q for the PIC16F877 as one translation unit (as
+ * compact-q's cq_pic16f877.c: sdcc's pic14 port shares function temporaries
+ * only within a module).
+ *
+ * The learner is this folder's; the wire path, the board layer and the main
+ * loop are compact-q's own sources, compiled from ../compact-q unchanged:
+ * CQ_LEARNER_HEADER makes cq_main.c include fq_learn.h (learner interface,
+ * EEPROM layout, name) in place of cq_learn.h and cq_eeprom.h.  expf and the
+ * ldexpf and errno it needs are sdcc 4.2.0's own library sources (device/lib,
+ * Debian's sdcc-libraries: /usr/share/sdcc/lib/src), as the cached pic14
+ * build ships no libm; the Makefile puts that folder on the include path.
+ */
+#define CQ_LEARNER_HEADER "fq_learn.h"
+
+#include "fq_learn.c"
+#include "expf.c"
+#include "ldexpf.c"
+#include "errno.c"
+#include "../compact-q/cq_wire.c"
+#include "../compact-q/hal_pic16f877.c"
+#include "../compact-q/cq_main.c"
