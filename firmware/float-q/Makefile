@@ -2,35 +2,54 @@
 # Q-Learning against, on compact-q's main loop, wire path and board layer (PIC16F877 only).
 #
 # It does not fit the PIC16F877 with sdcc 4.2.0's pic14 port (README.md): gplink finds no room for
-# its data nor for its code. So there is no image to commit; these targets show the failure and
-# keep it checked:
+# its data nor for its code, nor for the learner alone (fq_bench.c). What does fit, and is committed,
+# is fq_ops.c: sdcc's float helpers and expf alone, timed one by one (tests/tests/float_q.rs).
 #
-#   make fit     compile fq_pic16f877.c (the whole program) and fq_bench.c (the learner alone),
-#                print what each module needs (data bytes, code words, from gpvo), try to link them
-#   make check   the same, and fail unless both links still fail for want of memory (if a change
-#                makes one fit, build an image and commit it instead: this check then says so)
+#   make ops     ../images/pic16f877/float-q-ops.{hex,cod,map}
+#   make fit     compile fq_pic16f877.c (the whole program) and fq_bench.c (the learner alone), try
+#                to link each for the chip, and link each against an oversized copy of the linker
+#                script (four more data banks, three more code pages: big.lkr) to say what it needs
+#   make check   float-q-ops.hex rebuilt byte for byte, and both links still failing for want of
+#                memory (if a change makes one fit, build its image and commit it instead: the
+#                check then says so)
 #
 # expf, ldexpf and errno are sdcc 4.2.0's own library sources (the cached pic14 build has no libm):
-# SDCC_LIBSRC, Debian's sdcc-libraries 4.2.0 (device/lib of the same source package the cache is
-# built from).
+# SDCC_LIBSRC, Debian's sdcc-libraries 4.2.0 (a dependency of the sdcc package that the cache's
+# sdcpp comes from; device/lib of the same source package the cache is built from).
 TETHER_SDCC_PIC14_DIR ?= $(HOME)/.cache/tether/sdcc-pic14
 SDCC   := $(TETHER_SDCC_PIC14_DIR)/bin/sdcc
 P14LIB := $(TETHER_SDCC_PIC14_DIR)/share/sdcc/lib/pic14
 LKR    := /usr/share/gputils/lkr/16f877_g.lkr
 SDCC_LIBSRC ?= /usr/share/sdcc/lib/src
 
+IMAGES ?= ../images
 BUILD ?= ../build/float-q
+ABS_IMAGES = $(abspath $(IMAGES))
 ABS_BUILD = $(abspath $(BUILD))
 UNITS = fq_pic16f877 fq_bench
 SDCC_FLAGS = -mpic14 -p16f877 --std-c99 --no-warn-non-free -I../pic14 -I. -I$(SDCC_LIBSRC)
 
-.PHONY: all fit check clean
-all: fit
+.PHONY: all ops fit check clean
+all: ops
+
+# As compact-q's PIC build: the object in the build folder, the link inside it, then copied.
+ops: fq_ops.c Makefile ../pic14/pic16f877.h
+	mkdir -p $(ABS_BUILD)/ops $(ABS_IMAGES)/pic16f877
+	$(SDCC) $(SDCC_FLAGS) -c fq_ops.c -o $(ABS_BUILD)/ops/fq_ops.o
+	cd $(ABS_BUILD)/ops && gplink -q -m -s $(LKR) -o float-q-ops.hex fq_ops.o \
+	  $(P14LIB)/libsdcc.lib $(P14LIB)/pic16f877.lib
+	cp $(ABS_BUILD)/ops/float-q-ops.hex $(ABS_BUILD)/ops/float-q-ops.cod \
+	  $(ABS_BUILD)/ops/float-q-ops.map $(ABS_IMAGES)/pic16f877/
 
 # Data: every `res` of the module's udata sections plus its 16-byte sharebank; code: its
 # executable sections (2 bytes a word), as gpvo lists them.
+BIG_BANKS = DATABANK NAME=gpr3 START=0x190 END=0x1EF\nDATABANK NAME=gprx START=0x220 END=0x26F\nDATABANK NAME=gpry START=0x2A0 END=0x2EF\nDATABANK NAME=gprz START=0x320 END=0x36F\nDATABANK NAME=gprw START=0x3A0 END=0x3EF\nDATABANK NAME=gprv START=0x420 END=0x46F
+BIG_PAGES = CODEPAGE NAME=page3 START=0x1800 END=0x1FFF\nCODEPAGE NAME=pagex START=0x2800 END=0x2FFF\nCODEPAGE NAME=pagey START=0x3000 END=0x37FF\nCODEPAGE NAME=pagez START=0x3800 END=0x3FFF
+
 fit:
 	@mkdir -p $(ABS_BUILD)
+	@sed -e 's/^DATABANK   NAME=gpr3 .*/$(BIG_BANKS)/' -e 's/^CODEPAGE   NAME=page3 .*/$(BIG_PAGES)/' \
+	  $(LKR) >$(ABS_BUILD)/big.lkr
 	@for u in $(UNITS); do \
 	  $(SDCC) $(SDCC_FLAGS) -c $$u.c -o $(ABS_BUILD)/$$u.o >/dev/null || exit 2; \
 	  gpvo $(ABS_BUILD)/$$u.o | awk -v u=$$u '/^Name/{n=$$2} /^Size of Section/{s=$$4} \
@@ -39,9 +58,18 @@ fit:
 	  if (cd $(ABS_BUILD) && gplink -m -s $(LKR) -o $$u.hex $$u.o $(P14LIB)/libsdcc.lib \
 	      $(P14LIB)/pic16f877.lib) >$(ABS_BUILD)/$$u.link 2>&1; then echo "$$u: LINKED ($(ABS_BUILD)/$$u.hex)"; \
 	  else echo "$$u: does not link:"; sed 's/^/  /' $(ABS_BUILD)/$$u.link; fi; \
+	  (cd $(ABS_BUILD) && gplink -m -s big.lkr -o $$u-big.hex $$u.o $(P14LIB)/libsdcc.lib \
+	      $(P14LIB)/pic16f877.lib >/dev/null 2>&1) || { echo "$$u: no link even with big.lkr"; exit 2; }; \
+	  echo "$$u: linked with big.lkr, it $$(python3 mapsum.py $(ABS_BUILD)/$$u-big.map $$u)"; \
 	done
 
 check:
+	@t=$$(mktemp -d); \
+	$(MAKE) -s --no-print-directory ops IMAGES=$$t/images BUILD=$$t/build >/dev/null || { rm -rf $$t; exit 1; }; \
+	f=pic16f877/float-q-ops.hex; \
+	if cmp -s $$t/images/$$f $(IMAGES)/$$f; then echo "same: $$f"; s=0; \
+	else echo "DIFFERS from its sources: $(IMAGES)/$$f (run make -C firmware/float-q ops)"; s=1; fi; \
+	rm -rf $$t; [ $$s = 0 ]
 	@mkdir -p $(ABS_BUILD); $(MAKE) -s --no-print-directory fit BUILD=$(BUILD) | tee $(ABS_BUILD)/fit.txt; \
 	s=0; for u in $(UNITS); do \
 	  if grep -q "^$$u: LINKED" $(ABS_BUILD)/fit.txt; then \
