@@ -27,6 +27,23 @@ const OPS: [&str; 8] = [
 const RUN_CYCLES: u64 = 2_000_000;
 /// Hardware stack levels of the PIC16F877.
 const HW_STACK_LEVELS: u8 = 8;
+/// The image's two float operands (fq_ops.c), kept in RAM.
+const OPERANDS: [(&str, f32); 2] = [("_fa", 0.9), ("_fb", 1.7)];
+
+/// A data symbol's address in a gplink map (`name 0xADDR data ...`).
+fn data_symbol(map: &str, name: &str) -> u16 {
+    map.lines()
+        .find_map(|line| {
+            let mut f = line.split_whitespace();
+            match (f.next(), f.next(), f.next()) {
+                (Some(n), Some(a), Some("data")) if n == name => a
+                    .strip_prefix("0x")
+                    .and_then(|h| u16::from_str_radix(h, 16).ok()),
+                _ => None,
+            }
+        })
+        .unwrap_or_else(|| panic!("{name} in the map"))
+}
 
 /// Cycles of each interval between consecutive toggles.
 fn intervals(marks: &[u64]) -> Vec<u64> {
@@ -49,6 +66,14 @@ fn float_operations_cost_on_the_pic() {
         .filter(|c| c.port == Port::B && c.bit == MARKER_BIT)
         .map(|c| c.cycle)
         .collect();
+    // float-q's QTableRead gives cells as sdcc keeps them in RAM, which is IEEE-754 binary32
+    // little-endian: the operands' bytes show it.
+    let map = std::fs::read_to_string(hex.with_extension("map")).expect("the map");
+    for (name, value) in OPERANDS {
+        let at = data_symbol(&map, name);
+        let bytes: Vec<u8> = (0..4).map(|i| board.register(at + i)).collect();
+        assert_eq!(bytes, value.to_le_bytes(), "{name} in RAM");
+    }
     let report = board.stack_report();
     assert_eq!(report.overflows, 0, "hardware stack overflowed");
     assert!(report.peak_depth <= HW_STACK_LEVELS);
