@@ -112,3 +112,239 @@ fn float_operations_cost_on_the_pic() {
         );
     }
 }
+
+/// The learner's C source (firmware/float-q/fq_learn.c), which no PIC image runs, built for the
+/// host with the system C compiler and its libm `expf`, and checked against a twin of its
+/// definition here.
+mod host_learner {
+    use std::path::PathBuf;
+    use std::process::Command;
+
+    use tether_tests::repo_root;
+
+    const STATES: usize = 15;
+    const ACTIONS: usize = 3;
+    const GAMMA: f32 = 0.9;
+    const HUNDREDTH: f32 = 0.01;
+    const DRAW_SCALE: f32 = 1.0 / 65536.0;
+    const EXP_FLOOR: f32 = -80.0;
+    const RAND_ZERO_SEED: u16 = 0xACE1;
+
+    fn build() -> PathBuf {
+        let dir = repo_root().join("firmware/float-q");
+        let exe = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("float_q_host_learn");
+        let out = Command::new("cc")
+            .args([
+                "-std=c99",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                "-pedantic",
+                "-O1",
+                "-o",
+            ])
+            .arg(&exe)
+            .arg(dir.join("test/host_learn.c"))
+            .arg(dir.join("fq_learn.c"))
+            .arg("-lm")
+            .output()
+            .unwrap_or_else(|e| {
+                panic!("no C compiler: running `cc` failed ({e}); install gcc and rerun")
+            });
+        assert!(
+            out.status.success(),
+            "fq_learn.c does not compile warning-free:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        exe
+    }
+
+    /// fq_learn.c's definition: compact-q's xorshift16, the float update, Boltzmann selection.
+    struct Twin {
+        q: [[f32; ACTIONS]; STATES],
+        rand: u16,
+        beta_pct: u8,
+        tau_pct: u8,
+    }
+
+    impl Twin {
+        fn new(beta_pct: u8, tau_pct: u8, q_init: u8, seed: u16) -> Self {
+            Self {
+                q: [[f32::from(q_init); ACTIONS]; STATES],
+                rand: if seed == 0 { RAND_ZERO_SEED } else { seed },
+                beta_pct,
+                tau_pct,
+            }
+        }
+
+        fn next(&mut self) -> u16 {
+            let mut x = self.rand;
+            x ^= x << 7;
+            x ^= x >> 9;
+            x ^= x << 8;
+            self.rand = x;
+            x
+        }
+
+        fn max(row: &[f32; ACTIONS]) -> f32 {
+            let mut m = row[0];
+            for &v in &row[1..] {
+                if v > m {
+                    m = v;
+                }
+            }
+            m
+        }
+
+        fn greedy(&self, s: usize) -> usize {
+            let row = &self.q[s];
+            let mut best = 0;
+            let mut v = row[0];
+            for (a, &q) in row.iter().enumerate().skip(1) {
+                if q > v {
+                    best = a;
+                    v = q;
+                }
+            }
+            best
+        }
+
+        fn weight(d: f32, k: f32) -> f32 {
+            let d = d * k;
+            if d < EXP_FLOOR { 0.0 } else { d.exp() }
+        }
+
+        fn select(&mut self, s: usize) -> usize {
+            if self.tau_pct == 0 {
+                return self.greedy(s);
+            }
+            let row = self.q[s];
+            let m = Self::max(&row);
+            let k = 100.0 / f32::from(self.tau_pct);
+            let w0 = Self::weight(row[0] - m, k);
+            let w1 = Self::weight(row[1] - m, k);
+            let u = f32::from(self.next()) * DRAW_SCALE * (w0 + w1 + Self::weight(row[2] - m, k));
+            if u < w0 {
+                0
+            } else if u < w0 + w1 {
+                1
+            } else {
+                2
+            }
+        }
+
+        fn update(&mut self, x: usize, a: usize, r: i8, y: usize) {
+            let v = Self::max(&self.q[y]);
+            let q = self.q[x][a];
+            let step = f32::from(self.beta_pct) * HUNDREDTH * (f32::from(r) + GAMMA * v - q);
+            self.q[x][a] = q + step;
+        }
+
+        /// host_learn.c's loop; returns the table bytes and the selection counts.
+        fn run(&mut self, steps: usize) -> (Vec<u8>, [u64; ACTIONS]) {
+            let (mut x, mut a) = (0usize, 0usize);
+            let mut count = [0u64; ACTIONS];
+            for _ in 0..steps {
+                let mut y = usize::from(self.next() & 0x0F);
+                if y == 15 {
+                    y = 7;
+                }
+                let r: i8 = if y & 1 != 0 {
+                    -1
+                } else if a == 0 {
+                    1
+                } else {
+                    0
+                };
+                self.update(x, a, r, y);
+                a = self.select(y);
+                count[a] += 1;
+                x = y;
+            }
+            let bytes = self
+                .q
+                .iter()
+                .flatten()
+                .flat_map(|v| v.to_le_bytes())
+                .collect();
+            (bytes, count)
+        }
+    }
+
+    fn run_c(
+        exe: &PathBuf,
+        beta: u8,
+        tau: u8,
+        q_init: u8,
+        seed: u16,
+        steps: usize,
+    ) -> (Vec<u8>, [u64; 3]) {
+        let out = Command::new(exe)
+            .args([
+                beta.to_string(),
+                tau.to_string(),
+                q_init.to_string(),
+                seed.to_string(),
+                steps.to_string(),
+            ])
+            .output()
+            .expect("host_learn runs");
+        assert!(out.status.success());
+        let text = String::from_utf8(out.stdout).expect("text");
+        let mut lines = text.lines();
+        let hex = lines.next().expect("the table line");
+        let bytes: Vec<u8> = (0..hex.len() / 2)
+            .map(|i| u8::from_str_radix(&hex[2 * i..2 * i + 2], 16).expect("hex"))
+            .collect();
+        let counts: Vec<u64> = lines
+            .next()
+            .expect("the counts line")
+            .split_whitespace()
+            .map(|c| c.parse().expect("a count"))
+            .collect();
+        (bytes, [counts[0], counts[1], counts[2]])
+    }
+
+    #[test]
+    fn the_c_learner_is_its_definition() {
+        let exe = build();
+        // (beta %, tau %, q_init, seed): the defaults, a hot and a cold temperature, greedy (tau 0),
+        // no learning (beta 0), a seed that folds to 0.
+        let cases = [
+            (20, 50, 0, 0x2777),
+            (20, 255, 0, 7),
+            (50, 5, 1, 8),
+            (20, 0, 0, 9),
+            (0, 50, 3, 0),
+        ];
+        const STEPS: usize = 3_000;
+        for (beta, tau, q_init, seed) in cases {
+            let (c_bytes, c_counts) = run_c(&exe, beta, tau, q_init, seed, STEPS);
+            let (bytes, counts) = Twin::new(beta, tau, q_init, seed).run(STEPS);
+            assert_eq!(c_bytes.len(), 180, "QTableRead's 180 bytes");
+            assert_eq!(
+                c_bytes, bytes,
+                "table, beta {beta} % tau {tau} % seed {seed}"
+            );
+            assert_eq!(
+                c_counts, counts,
+                "selections, beta {beta} % tau {tau} % seed {seed}"
+            );
+            if beta == 0 {
+                let init = f32::from(q_init).to_le_bytes();
+                assert!(
+                    c_bytes.chunks(4).all(|c| c == init),
+                    "beta 0 learns nothing"
+                );
+            }
+        }
+        // Learning moves the table: the default run's cells are no longer all q_init.
+        let (bytes, _) = run_c(&exe, 20, 50, 0, 0x2777, STEPS);
+        assert!(bytes.chunks(4).any(|c| c != 0f32.to_le_bytes()));
+        // Colder is greedier: at tau 0.05 the greedy action dominates more than at 2.55.
+        let spread = |c: [u64; 3]| *c.iter().max().expect("3") as f64 / STEPS as f64;
+        let (_, hot) = run_c(&exe, 20, 255, 0, 7, STEPS);
+        let (_, cold) = run_c(&exe, 20, 5, 0, 7, STEPS);
+        assert!(spread(cold) > spread(hot), "cold {cold:?} hot {hot:?}");
+    }
+}
