@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Install every toolchain and oracle tether's firmware and CI use, on Debian 12 (or a derivative):
 #   AVR:  gcc-avr 5.4.0, avr-libc 2.0.0, binutils-avr (compile, objdump, size)
-#   PIC:  gputils 1.4.0 (assembler / linker), and sdcc 4.2.0 with the pic14 port, which Debian's package
+#   PIC:  gputils 1.4.0 (assembler / linker), Debian's sdcc (its sdcpp, and sdcc-libraries' sources, which
+#         float-q compiles expf from), and sdcc 4.2.0 with the pic14 port, which Debian's package
 #         lacks: tools/build-sdcc-pic14.sh rebuilds it from Debian's source into a cache (~5 min once)
 #   oracles: simavr 1.6 + libsimavr-dev (the ATmega328P reference), gpsim 0.31 (the PIC16F877 one)
 #   and what the tests build with: make, gcc, pkg-config, libelf-dev, python3 with venv and pip, and a
@@ -28,7 +29,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 echo "== apt-get: AVR (gcc-avr, avr-libc, binutils-avr), simavr, PIC (gputils, gpsim), build tools"
 $SUDO apt-get update -qq
 $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
-    make gcc pkg-config gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev gputils gpsim \
+    make gcc pkg-config gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev gputils gpsim sdcc \
     python3 python3-venv python3-pip fonts-dejavu-core >/dev/null
 
 if [ "$PIC_C" = 1 ]; then
