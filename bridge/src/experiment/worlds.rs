@@ -101,7 +101,7 @@ impl WorldSpec for CrawlerSpec {
         "the Qbert two-arm crawler: 4 arm states x 4 actions; surface, slope_deg, feet, sled_cargo_g, actions_per_episode";
     fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
         let env = CrawlerEnv::new(self.conditions, seed)?;
-        Episodic::new(Box::new(env), self.actions_per_episode, None)
+        Episodic::boxed(Box::new(env), self.actions_per_episode, None)
     }
 }
 
@@ -134,7 +134,7 @@ impl WorldSpec for AliceSpec {
             env: "alice",
             reason: format!("maze {:?}: use x or h", self.maze),
         })?;
-        Episodic::new(Box::new(AliceEnv::new(kind, seed)), self.cycles_per_episode, Some(alice_state))
+        Episodic::boxed(Box::new(AliceEnv::new(kind, seed)), self.cycles_per_episode, Some(alice_state))
     }
 }
 
@@ -160,7 +160,8 @@ struct Episodic {
 }
 
 impl Episodic {
-    fn new(
+    /// The wrapped world, boxed for the registry.
+    fn boxed(
         env: Box<dyn Env>,
         per_episode: u64,
         discretise: Option<fn(&Observation) -> Observation>,
