@@ -16,6 +16,7 @@ pub mod alice;
 pub mod copy_task;
 pub mod crawler;
 pub mod env;
+pub mod epuck;
 pub mod frozen_lake;
 pub mod holland_maze;
 pub mod registry;

@@ -1,0 +1,163 @@
+//! The e-puck driven directly by a learner ([`Env`]), the paper's task (section 4.2).
+//!
+//! * Action: a pair of motor choices (left, right) from [`MOTOR_CHOICES`] = {-500, -100, 200, 300, 500}
+//!   steps/s (-64.4 .. 64.4 mm/s), 25 actions, `left_index * 5 + right_index`, held for one 32 ms step.
+//! * Observation: [`Observation::Discrete`], the packed perception state of
+//!   [`state_of`](super::perception::state_of), 343 states.
+//! * Reward: the trial gain of equation 9, `T = V (1 - sqrt(dV)) (1 - i)`, each term normalised to 0..1
+//!   as in Floreano and Mondada's fitness the paper takes it from: `V = (|l| + |r|) / 2000`,
+//!   `dV = |l - r| / 2000`, `i` = the most active of the eight sensors / 4095 ([`trial_gain`]).
+//! * Episodes: the paper's Figure 6 measures steps per episode, and a robot that fulfils the task is
+//!   "moved from its initial position" to repeat it: an episode ends (terminated) when a used sensor
+//!   reads CRASHED or the body meets a wall, and is cut (truncated) after [`EPISODE_STEPS`] = 800 steps,
+//!   the trial length of equation 8. A reset puts the robot at a random free pose (seeded) at least
+//!   the sensor range from every wall.
+
+use super::arena::Arena;
+use super::body::{DIAMETER_MM, EPuck, MAX_SPEED, RANGE_MM, READING_MAX, SENSORS};
+use super::perception::{Level, STATES, groups, state_of};
+use crate::rng::Rng;
+use crate::world::alice::geometry::Vec2;
+use crate::world::env::{rng_checkpoint, rng_from_checkpoint};
+use crate::world::{Env, EnvError, Observation, Step};
+
+/// One simulation step, s (the paper's Webots step).
+pub const STEP_S: f64 = 0.032;
+/// Steps before an episode is cut (equation 8's 800 steps a trial).
+pub const EPISODE_STEPS: u64 = 800;
+/// The motor values a learner chooses from, steps/s.
+pub const MOTOR_CHOICES: [f64; 5] = [-500.0, -100.0, 200.0, 300.0, 500.0];
+/// Number of actions: every (left, right) pair of [`MOTOR_CHOICES`].
+pub const ACTIONS: usize = MOTOR_CHOICES.len() * MOTOR_CHOICES.len();
+/// Tries at a random start pose before falling back to [`FALLBACK_START`].
+const START_TRIES: usize = 1000;
+/// A pose known to be free in any arena at least 250 mm wide and deep.
+const FALLBACK_START: Vec2 = Vec2::new(125.0, 125.0);
+/// The world's name.
+const NAME: &str = "epuck";
+
+/// Equation 9's trial gain for wheel speeds `left`, `right` (steps/s) and the eight readings.
+pub fn trial_gain(left: f64, right: f64, readings: &[f64; SENSORS]) -> f64 {
+    let v = (left.abs() + right.abs()) / (2.0 * MAX_SPEED);
+    let dv = ((left - right).abs() / (2.0 * MAX_SPEED)).min(1.0);
+    let i = readings.iter().copied().fold(0.0, f64::max) / READING_MAX;
+    v * (1.0 - dv.sqrt()) * (1.0 - i)
+}
+
+/// The e-puck in an arena as an [`Env`].
+#[derive(Debug, Clone)]
+pub struct EPuckEnv {
+    robot: EPuck,
+    readings: [f64; SENSORS],
+    steps: u64,
+    over: bool,
+}
+
+impl EPuckEnv {
+    /// The robot in the training arena; `seed` drives start poses and sensor noise.
+    pub fn new(seed: u64) -> Self {
+        Self::in_arena(Arena::training(), seed)
+    }
+
+    /// The robot in `arena`.
+    pub fn in_arena(arena: Arena, seed: u64) -> Self {
+        let robot = EPuck::new(arena, FALLBACK_START, 0.0, Rng::new(seed));
+        Self {
+            robot,
+            readings: [0.0; SENSORS],
+            steps: 0,
+            over: true,
+        }
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &EPuck {
+        &self.robot
+    }
+
+    /// Put the robot at a pose (for tests and demonstrations) and start an episode there.
+    pub fn reset_at(&mut self, position: Vec2, heading: f64) -> Observation {
+        self.robot.place(position, heading);
+        self.readings = self.robot.read_sensors();
+        self.steps = 0;
+        self.over = false;
+        Observation::Discrete(state_of(&self.readings))
+    }
+
+    /// The last readings, ps0..ps7.
+    pub fn readings(&self) -> [f64; SENSORS] {
+        self.readings
+    }
+
+    /// The wheel speeds of an action, steps/s.
+    pub fn motors_for(action: usize) -> Option<(f64, f64)> {
+        let n = MOTOR_CHOICES.len();
+        (action < ACTIONS).then(|| (MOTOR_CHOICES[action / n], MOTOR_CHOICES[action % n]))
+    }
+
+    fn random_start(&mut self) -> (Vec2, f64) {
+        let margin = DIAMETER_MM / 2.0 + RANGE_MM;
+        let (w, d) = (self.robot.arena().width, self.robot.arena().depth);
+        for _ in 0..START_TRIES {
+            let rng = self.robot.rng_mut();
+            let p = Vec2::new(rng.unit() * w, rng.unit() * d);
+            let heading = rng.unit() * std::f64::consts::TAU;
+            if self.robot.arena().is_free(p, margin) {
+                return (p, heading);
+            }
+        }
+        (FALLBACK_START, 0.0)
+    }
+}
+
+impl Env for EPuckEnv {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn action_count(&self) -> usize {
+        ACTIONS
+    }
+
+    fn state_count(&self) -> Option<usize> {
+        Some(STATES)
+    }
+
+    fn reset(&mut self) -> Observation {
+        let (p, heading) = self.random_start();
+        self.reset_at(p, heading)
+    }
+
+    fn step(&mut self, action: usize) -> Result<Step, EnvError> {
+        let (left, right) = Self::motors_for(action).ok_or(EnvError::BadAction {
+            env: NAME,
+            action,
+            count: ACTIONS,
+        })?;
+        if self.over {
+            return Err(EnvError::EpisodeOver { env: NAME });
+        }
+        self.robot.drive(left, right, STEP_S);
+        self.readings = self.robot.read_sensors();
+        self.steps += 1;
+        let crashed = self.robot.contact() || groups(&self.readings).contains(&Level::Crashed);
+        let truncated = !crashed && self.steps >= EPISODE_STEPS;
+        self.over = crashed || truncated;
+        Ok(Step {
+            observation: Observation::Discrete(state_of(&self.readings)),
+            reward: trial_gain(left, right, &self.readings),
+            terminated: crashed,
+            truncated,
+        })
+    }
+
+    fn save(&self) -> Option<serde_json::Value> {
+        Some(rng_checkpoint(NAME, self.robot.rng()))
+    }
+
+    fn load(&mut self, saved: &serde_json::Value) -> Result<(), EnvError> {
+        *self.robot.rng_mut() = rng_from_checkpoint(NAME, saved)?;
+        self.over = true;
+        Ok(())
+    }
+}

@@ -1,0 +1,21 @@
+//! The e-puck of the relational Q-learning paper (004_97e26140aa8600e7.txt, section 4): a 70 mm
+//! differential-drive robot with eight IR proximity sensors (six on the front half, two at the back),
+//! learning to wander its 100 x 60 cm training arena without touching the walls.
+//!
+//! The files: [`body`] (wheels, the sensors' placement and distance-to-reading curve), [`arena`] (the
+//! walls), [`perception`] (the paper's Table 1 levels and the packed state index), [`direct`] (the
+//! [`Env`](crate::world::Env): actions, the reward of equation 9, episodes). Rays and walls come from
+//! [`alice::geometry`](crate::world::alice::geometry). Every run is deterministic for its seed.
+
+pub mod arena;
+pub mod body;
+pub mod direct;
+pub mod perception;
+
+pub use arena::Arena;
+pub use body::{EPuck, SENSOR_ANGLES, SENSORS};
+pub use direct::{ACTIONS, EPISODE_STEPS, EPuckEnv, MOTOR_CHOICES, STEP_S, trial_gain};
+pub use perception::{LEVELS, Level, STATES, state_of};
+
+#[cfg(test)]
+mod tests;
