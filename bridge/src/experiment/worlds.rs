@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use tether_emulator::world::alice::{AliceEnv, MazeKind, compact_q_state};
 use tether_emulator::world::copy_task::CopyTask;
 use tether_emulator::world::crawler::{Conditions, CrawlerEnv};
+use tether_emulator::world::epuck::EPuckEnv;
 use tether_emulator::world::frozen_lake::FrozenLake;
 use tether_emulator::world::holland_maze::{HollandMaze, MazeConfig};
 use tether_emulator::world::taxi::Taxi;
@@ -18,6 +19,7 @@ pub static WORLDS: &[WorldEntry] = &[
     WorldEntry::of::<MazeConfig>(),
     WorldEntry::of::<AliceSpec>(),
     WorldEntry::of::<CrawlerSpec>(),
+    WorldEntry::of::<EPuckSpec>(),
 ];
 
 /// `frozen-lake`: Gymnasium's FrozenLake-v1 on the 4x4 map, 100-step limit.
@@ -75,6 +77,33 @@ impl WorldSpec for MazeConfig {
         "Holland & Snaith's maze 1: 8 percepts, 4 sustained actions (positive_reward, negative_reward, step_cap...)";
     fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
         Ok(Box::new(HollandMaze::new(*self, seed)?))
+    }
+}
+
+/// `epuck`: the e-puck of 004 in its 100 x 60 cm training arena, no firmware: 343 perception states
+/// (Table 1 levels of three sensor pairs), 25 motor pairs, equation 9's reward, episodes ending on a
+/// crash or after `episode_steps` (800 by default, equation 8's trial).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EPuckSpec {
+    /// Steps (32 ms each) before an episode is cut, if the robot has not crashed.
+    #[serde(default = "epuck_episode")]
+    pub episode_steps: u64,
+}
+
+fn epuck_episode() -> u64 {
+    tether_emulator::world::epuck::EPISODE_STEPS
+}
+
+impl WorldSpec for EPuckSpec {
+    const NAME: &'static str = "epuck";
+    const ABOUT: &'static str =
+        "the e-puck of 004 in its 100 x 60 cm arena: 343 perception states, 25 motor pairs, eq. 9 reward, crash or episode_steps (800)";
+    fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
+        if self.episode_steps == 0 {
+            return Err(EnvError::BadConfig { env: "epuck", reason: "episode_steps must be at least 1".into() });
+        }
+        Ok(Box::new(EPuckEnv::new(seed).with_episode_steps(self.episode_steps)))
     }
 }
 

@@ -10,7 +10,7 @@
 //! * Episodes: the paper's Figure 6 measures steps per episode, and a robot that fulfils the task is
 //!   "moved from its initial position" to repeat it: an episode ends (terminated) when a used sensor
 //!   reads CRASHED or the body meets a wall, and is cut (truncated) after [`EPISODE_STEPS`] = 800 steps,
-//!   the trial length of equation 8. A reset puts the robot at a random free pose (seeded) at least
+//!   the trial length of equation 8 (or another cap, [`EPuckEnv::with_episode_steps`]). A reset puts the robot at a random free pose (seeded) at least
 //!   the sensor range from every wall.
 
 use super::arena::Arena;
@@ -50,6 +50,7 @@ pub struct EPuckEnv {
     robot: EPuck,
     readings: [f64; SENSORS],
     steps: u64,
+    limit: u64,
     over: bool,
 }
 
@@ -66,8 +67,16 @@ impl EPuckEnv {
             robot,
             readings: [0.0; SENSORS],
             steps: 0,
+            limit: EPISODE_STEPS,
             over: true,
         }
+    }
+
+    /// The same world with episodes cut after `steps` steps instead of [`EPISODE_STEPS`] (at least 1):
+    /// a longer cap makes steps per episode tell a robot that avoids walls from one that is lucky.
+    pub fn with_episode_steps(mut self, steps: u64) -> Self {
+        self.limit = steps.max(1);
+        self
     }
 
     /// The robot.
@@ -141,7 +150,7 @@ impl Env for EPuckEnv {
         self.readings = self.robot.read_sensors();
         self.steps += 1;
         let crashed = self.robot.contact() || groups(&self.readings).contains(&Level::Crashed);
-        let truncated = !crashed && self.steps >= EPISODE_STEPS;
+        let truncated = !crashed && self.steps >= self.limit;
         self.over = crashed || truncated;
         Ok(Step {
             observation: Observation::Discrete(state_of(&self.readings)),
