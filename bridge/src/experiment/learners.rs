@@ -4,6 +4,7 @@ use super::registry::{LearnerEntry, LearnerSpec};
 use crate::learn::compact_q::{CompactQ, CompactQConfig};
 use crate::learn::crawler::{CrawlerConfig, CrawlerLearner};
 use crate::learn::dyna_q::{DynaQ, DynaQConfig};
+use crate::learn::episodic_q::{EpisodicQ, EpisodicQConfig};
 use crate::learn::pas::{PasConfig, PasLearner};
 use crate::learn::q::{QConfig, QLearner};
 use crate::learn::qlite::{QLiteConfig, QLiteLearner};
@@ -17,7 +18,17 @@ pub static LEARNERS: &[LearnerEntry] = &[
     LearnerEntry::of::<PasConfig>(),
     LearnerEntry::of::<DynaQConfig>(),
     LearnerEntry::of::<CrawlerConfig>(),
+    LearnerEntry::of::<EpisodicQConfig>(),
 ];
+
+impl LearnerSpec for EpisodicQConfig {
+    const NAME: &'static str = "episodic-q";
+    const ABOUT: &'static str =
+        "Q-learning updated backwards from each episode's end (004, Figure 3): alpha, gamma, init, exploration, max_buffer";
+    fn build(&self, states: usize, actions: usize, seed: u64) -> Result<Box<dyn Learner>, LearnError> {
+        Ok(Box::new(EpisodicQ::new(states, actions, *self, seed)?))
+    }
+}
 
 impl LearnerSpec for QConfig {
     const NAME: &'static str = "q-learning";

@@ -8,6 +8,7 @@
 pub mod compact_q;
 pub mod crawler;
 pub mod dyna_q;
+pub mod episodic_q;
 pub mod pas;
 pub mod q;
 pub mod qlite;
