@@ -97,6 +97,13 @@ fn learning_survives_longer_and_earns_more_than_random() {
         .map(|_| episode(&mut random_env, &mut Policy::Random(&mut dice)))
         .collect();
 
+    // What the greedy policy does where it sees nothing: equation 9 pays |speed|, so reversing is paid
+    // as well as going forward (printed, for the report: a finding about the reward, not asserted).
+    let nowhere = 0;
+    let (l, r) = EPuckEnv::motors_for(q.greedy(nowhere).unwrap()).unwrap();
+    let feel_front = tether_emulator::world::epuck::LEVELS; // left NOWHERE, front FEEL, right NOWHERE
+    let (fl, fr) = EPuckEnv::motors_for(q.greedy(feel_front).unwrap()).unwrap();
+    eprintln!("greedy motors: nothing seen ({l}, {r}); FEEL in front ({fl}, {fr})");
     let (first_steps, first_reward) = measure(&training[..TEST_EPISODES]);
     let (learned_steps, learned_reward) = measure(&tested);
     let (random_steps, random_reward) = measure(&random);
