@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use tether_emulator::world::alice::{AliceEnv, MazeKind, compact_q_state};
 use tether_emulator::world::copy_task::CopyTask;
 use tether_emulator::world::crawler::{Conditions, CrawlerEnv};
-use tether_emulator::world::epuck::EPuckEnv;
+use tether_emulator::world::epuck::{EPuckEnv, Speed};
 use tether_emulator::world::frozen_lake::FrozenLake;
 use tether_emulator::world::holland_maze::{HollandMaze, MazeConfig};
 use tether_emulator::world::taxi::Taxi;
@@ -83,12 +83,20 @@ impl WorldSpec for MazeConfig {
 /// `epuck`: the e-puck of 004 in its 100 x 60 cm training arena, no firmware: 343 perception states
 /// (Table 1 levels of three sensor pairs), 25 motor pairs, equation 9's reward, episodes ending on a
 /// crash or after `episode_steps` (800 by default, equation 8's trial).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EPuckSpec {
     /// Steps (32 ms each) before an episode is cut, if the robot has not crashed.
     #[serde(default = "epuck_episode")]
     pub episode_steps: u64,
+    /// How equation 9's V counts speed: `absolute` (the paper's |l| + |r|, default) or `forward`
+    /// (only forward motion pays; a variant that stops a learner being paid for reversing blind).
+    #[serde(default = "epuck_speed")]
+    pub speed: String,
+}
+
+fn epuck_speed() -> String {
+    "absolute".into()
 }
 
 fn epuck_episode() -> u64 {
@@ -98,12 +106,19 @@ fn epuck_episode() -> u64 {
 impl WorldSpec for EPuckSpec {
     const NAME: &'static str = "epuck";
     const ABOUT: &'static str =
-        "the e-puck of 004 in its 100 x 60 cm arena: 343 perception states, 25 motor pairs, eq. 9 reward, crash or episode_steps (800)";
+        "the e-puck of 004 in its 100 x 60 cm arena: 343 perception states, 25 motor pairs, eq. 9 reward, crash or episode_steps (800); speed = absolute | forward";
     fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
         if self.episode_steps == 0 {
             return Err(EnvError::BadConfig { env: "epuck", reason: "episode_steps must be at least 1".into() });
         }
-        Ok(Box::new(EPuckEnv::new(seed).with_episode_steps(self.episode_steps)))
+        let speed = match self.speed.as_str() {
+            "absolute" => Speed::Absolute,
+            "forward" => Speed::Forward,
+            other => {
+                return Err(EnvError::BadConfig { env: "epuck", reason: format!("speed {other:?}: use absolute or forward") });
+            }
+        };
+        Ok(Box::new(EPuckEnv::new(seed).with_episode_steps(self.episode_steps).with_speed(speed)))
     }
 }
 

@@ -38,7 +38,26 @@ const NAME: &str = "epuck";
 
 /// Equation 9's trial gain for wheel speeds `left`, `right` (steps/s) and the eight readings.
 pub fn trial_gain(left: f64, right: f64, readings: &[f64; SENSORS]) -> f64 {
-    let v = (left.abs() + right.abs()) / (2.0 * MAX_SPEED);
+    gain(Speed::Absolute, left, right, readings)
+}
+
+/// How equation 9's `V` counts the wheels' speeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Speed {
+    /// The paper's words: the sum of the absolute speeds, so reversing pays as well as going forward
+    /// (and with the back sensors unused, a learner may learn to reverse blind).
+    #[default]
+    Absolute,
+    /// Only forward motion pays: `V = max(0, l + r) / 2000` (a variant, not the paper's).
+    Forward,
+}
+
+/// Equation 9's trial gain with `V` counted as `speed` says.
+pub fn gain(speed: Speed, left: f64, right: f64, readings: &[f64; SENSORS]) -> f64 {
+    let v = match speed {
+        Speed::Absolute => (left.abs() + right.abs()) / (2.0 * MAX_SPEED),
+        Speed::Forward => (left + right).max(0.0) / (2.0 * MAX_SPEED),
+    };
     let dv = ((left - right).abs() / (2.0 * MAX_SPEED)).min(1.0);
     let i = readings.iter().copied().fold(0.0, f64::max) / READING_MAX;
     v * (1.0 - dv.sqrt()) * (1.0 - i)
@@ -51,6 +70,7 @@ pub struct EPuckEnv {
     readings: [f64; SENSORS],
     steps: u64,
     limit: u64,
+    speed: Speed,
     over: bool,
 }
 
@@ -68,6 +88,7 @@ impl EPuckEnv {
             readings: [0.0; SENSORS],
             steps: 0,
             limit: EPISODE_STEPS,
+            speed: Speed::Absolute,
             over: true,
         }
     }
@@ -76,6 +97,12 @@ impl EPuckEnv {
     /// a longer cap makes steps per episode tell a robot that avoids walls from one that is lucky.
     pub fn with_episode_steps(mut self, steps: u64) -> Self {
         self.limit = steps.max(1);
+        self
+    }
+
+    /// The same world with equation 9's `V` counted as `speed` says ([`Speed::Absolute`] by default).
+    pub fn with_speed(mut self, speed: Speed) -> Self {
+        self.speed = speed;
         self
     }
 
@@ -154,7 +181,7 @@ impl Env for EPuckEnv {
         self.over = crashed || truncated;
         Ok(Step {
             observation: Observation::Discrete(state_of(&self.readings)),
-            reward: trial_gain(left, right, &self.readings),
+            reward: gain(self.speed, left, right, &self.readings),
             terminated: crashed,
             truncated,
         })

@@ -14,7 +14,9 @@ pub mod perception;
 
 pub use arena::Arena;
 pub use body::{EPuck, SENSOR_ANGLES, SENSORS};
-pub use direct::{ACTIONS, EPISODE_STEPS, EPuckEnv, MOTOR_CHOICES, STEP_S, trial_gain};
+pub use direct::{
+    ACTIONS, EPISODE_STEPS, EPuckEnv, MOTOR_CHOICES, STEP_S, Speed, gain, trial_gain,
+};
 pub use perception::{LEVELS, Level, STATES, state_of};
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 
 use super::arena::Arena;
 use super::body::{EPuck, RANGE_MM};
-use super::direct::{ACTIONS, EPISODE_STEPS, EPuckEnv, MOTOR_CHOICES, trial_gain};
+use super::direct::{ACTIONS, EPISODE_STEPS, EPuckEnv, MOTOR_CHOICES, Speed, gain, trial_gain};
 use super::perception::{Level, STATES, groups, state_of, unpack};
 use crate::world::alice::geometry::Vec2;
 use crate::world::{Env, EnvError, Observation};
@@ -139,6 +139,16 @@ fn the_reward_is_equation_9() {
         assert!((0.0..=1.0).contains(&t));
     }
     assert_eq!(EPuckEnv::motors_for(ACTIONS), None);
+    // Reversing pays as going forward does under the paper's |speed|, and nothing under the variant.
+    assert_eq!(
+        trial_gain(-500.0, -500.0, &quiet),
+        trial_gain(500.0, 500.0, &quiet)
+    );
+    assert_eq!(gain(Speed::Forward, -500.0, -500.0, &quiet), 0.0);
+    assert_eq!(
+        gain(Speed::Forward, 500.0, 500.0, &quiet),
+        trial_gain(500.0, 500.0, &quiet)
+    );
 }
 
 #[test]
