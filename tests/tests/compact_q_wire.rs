@@ -20,7 +20,14 @@ use tether_tests::repo_root;
 /// CQ_RX_BUF.
 const RX_BUF: usize = 24;
 
+/// The host build of cq_wire.c, compiled once: the tests run in parallel, and one compiling the file
+/// while another runs it fails with "permission denied" (the executable being rewritten).
 fn build() -> PathBuf {
+    static EXE: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    EXE.get_or_init(compile).clone()
+}
+
+fn compile() -> PathBuf {
     let dir = repo_root().join("firmware/compact-q");
     let exe = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("compact_q_host_wire");
     let out = Command::new("cc")
