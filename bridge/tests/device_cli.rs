@@ -82,3 +82,19 @@ fn an_image_for_another_machine_is_refused_by_name() {
     assert!(!ok);
     assert!(err.contains("not an AVR (83)"), "{err}");
 }
+
+#[test]
+fn a_hex_built_for_the_other_mcu_is_refused_with_the_device_to_use() {
+    let (ok, _, err) =
+        tether(&["identify", "--device", "emulated:atmega328p:firmware/images/pic16f877/compact-q.hex"]);
+    assert!(!ok);
+    assert!(err.contains("looks like an image for the PIC16F877") && err.contains("emulated:pic16f877:"), "{err}");
+    let (ok, _, err) =
+        tether(&["identify", "--device", "emulated:pic16f877:firmware/images/atmega328p/io-server-alice.hex"]);
+    assert!(!ok);
+    assert!(err.contains("looks like an image for the ATmega328P") && err.contains("emulated:atmega328p:"), "{err}");
+    // The right pairing still identifies.
+    let (ok, out, err) =
+        tether(&["identify", "--device", "emulated:atmega328p:firmware/images/atmega328p/io-server-alice.hex"]);
+    assert!(ok && out.contains("atmega328p"), "{out}{err}");
+}

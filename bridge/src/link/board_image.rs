@@ -15,6 +15,13 @@ const EM_AVR: u16 = 83;
 const E_MACHINE_OFFSET: usize = 18;
 /// `EI_DATA` (byte 5) value of a little-endian ELF.
 const ELFDATA2LSB: u8 = 1;
+/// The widest PIC16F877 program word: 14 bits.
+const PIC_WORD_MASK: u16 = 0x3FFF;
+/// avr-gcc's reset vector is a `jmp` (0x940C, 0x940D with address bits) on the ATmega328P, or an `rjmp`
+/// (0xCxxx) on smaller parts and hand-written vectors.
+fn is_avr_reset_jump(word: u16) -> bool {
+    word & 0xFE0E == 0x940C || word & 0xF000 == 0xC000
+}
 /// The largest PIC HEX file read: an 8K-word image with its EEPROM is about 40 KB of text.
 const MAX_PIC_HEX_BYTES: u64 = 1 << 20;
 
@@ -31,6 +38,7 @@ pub fn load_board(mcu: McuKind, path: &Path) -> Result<Box<dyn Board>, LinkError
 /// A 16 MHz ATmega328P with `path` (ELF or HEX) loaded.
 pub fn load_avr(path: &Path) -> Result<Atmega328p, LinkError> {
     check_elf_machine(path)?;
+    check_not_pic_hex(path)?;
     let loaded = Image::load(path, MemoryLimits::ATMEGA328P).map_err(|e| LinkError::Setup {
         path: path.to_path_buf(),
         reason: e.to_string(),
@@ -64,6 +72,15 @@ pub fn load_pic(path: &Path) -> Result<Pic16f877, LinkError> {
         });
     }
     let image = parse_hex(&bytes).map_err(|e| setup(e.to_string()))?;
+    if let Some((at, &word)) = image.words.iter().enumerate().find(|(_, w)| **w > PIC_WORD_MASK) {
+        return Err(LinkError::HexForOtherMcu {
+            path: path.to_path_buf(),
+            wanted: "PIC16F877",
+            built_for: "ATmega328P",
+            hint: "atmega328p",
+            why: format!("program word {at:#06x} is {word:#06x}, wider than the PIC's 14 bits"),
+        });
+    }
     let mut board = Pic16f877::new();
     board.load_flash(&image.words)?;
     if let Some(config) = image.config {
@@ -75,8 +92,33 @@ pub fn load_pic(path: &Path) -> Result<Pic16f877, LinkError> {
     Ok(board)
 }
 
+/// Refuses an Intel HEX from gplink: one that parses as a PIC image with a configuration word and whose
+/// first word is not the jump avr-gcc puts at the reset vector.
+fn check_not_pic_hex(path: &Path) -> Result<(), LinkError> {
+    let Ok(bytes) = std::fs::read(path) else {
+        return Ok(());
+    }; // Image::load reports a missing file
+    let Ok(image) = parse_hex(&bytes) else {
+        return Ok(()); // not a HEX, or too big for a PIC: Image::load decides
+    };
+    let first = image.words.first().copied();
+    match (image.config, first) {
+        (Some(config), Some(first)) if !is_avr_reset_jump(first) => Err(LinkError::HexForOtherMcu {
+            path: path.to_path_buf(),
+            wanted: "ATmega328P",
+            built_for: "PIC16F877",
+            hint: "pic16f877",
+            why: format!(
+                "it sets the PIC configuration word (0x2007 = {config:#06x}) and starts with {first:#06x}, \
+                 not avr-gcc's reset jump"
+            ),
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// Refuses an ELF built for another machine (an x86 or ARM build of the firmware, say). HEX files carry
-/// no machine, so they pass.
+/// no machine: [`check_not_pic_hex`] looks at their contents instead.
 fn check_elf_machine(path: &Path) -> Result<(), LinkError> {
     let Ok(bytes) = std::fs::read(path) else {
         return Ok(());

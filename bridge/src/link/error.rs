@@ -79,6 +79,20 @@ pub enum LinkError {
         /// The image.
         path: PathBuf,
     },
+    /// An Intel HEX given for one MCU reads as an image built for the other.
+    #[error("{path} looks like an image for the {built_for}, not the {wanted} ({why}): run it with emulated:{hint}:<image>")]
+    HexForOtherMcu {
+        /// The image.
+        path: PathBuf,
+        /// The MCU it was asked to run on.
+        wanted: &'static str,
+        /// The MCU it looks built for.
+        built_for: &'static str,
+        /// The `emulated:` device name to use instead.
+        hint: &'static str,
+        /// What gave it away.
+        why: String,
+    },
     /// The firmware of the emulated board ended its run (`cli; sleep`): nothing will answer.
     #[error("the emulated firmware stopped (cli; sleep) at cycle {cycle}")]
     FirmwareStopped {
