@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::time::Duration;
 use tether_bridge::firmata_session::{FirmataConfig, FirmataSession, FirmataSessionError};
-use tether_bridge::link::{EmulatedLink, FaultConfig, FaultyLink, Link, LinkError, LinkProfile};
+use tether_bridge::link::{EmulatedLink, FaultConfig, FaultyLink, Link, LinkError, LinkProfile, Reconnect, Unplug};
 use tether_emulator::board::{Pin, PinEdge, PortName};
 use tether_protocol::firmata::PinMode;
 
@@ -25,6 +25,23 @@ fn open() -> FirmataSession<EmulatedLink> {
     let link =
         EmulatedLink::open_image(image(), LinkProfile::Uart, 1).expect("the committed image loads");
     FirmataSession::open(link, FirmataConfig::default()).expect("handshake")
+}
+
+/// The widths of the complete high pulses on `pin` among `edges`, in microseconds.
+fn pulse_widths_us(edges: &[PinEdge], pin: Pin) -> Vec<f64> {
+    let mut rise = None;
+    let mut widths = Vec::new();
+    for e in edges.iter().filter(|e| e.pin == pin) {
+        match (e.high, rise) {
+            (true, _) => rise = Some(e.cycle),
+            (false, Some(r)) => {
+                widths.push((e.cycle - r) as f64 / CYCLES_PER_US);
+                rise = None;
+            }
+            (false, None) => {}
+        }
+    }
+    widths
 }
 
 /// The ADC reading for `volts` against a 5 V reference.
@@ -140,19 +157,7 @@ fn servo_write_sets_the_pulse_width() {
     s.poll(Duration::from_millis(100))
         .expect("five 20 ms frames");
     s.link_mut().board_mut().drain_pin_edges(&mut edges);
-    let d9 = Pin::new(PortName::B, 1);
-    let mut rise = None;
-    let mut widths = Vec::new();
-    for e in edges.iter().filter(|e| e.pin == d9) {
-        match (e.high, rise) {
-            (true, _) => rise = Some(e.cycle),
-            (false, Some(r)) => {
-                widths.push((e.cycle - r) as f64 / CYCLES_PER_US);
-                rise = None;
-            }
-            (false, None) => {}
-        }
-    }
+    let widths = pulse_widths_us(&edges, Pin::new(PortName::B, 1));
     let want = 544.0 + (2400.0 - 544.0) / 2.0;
     assert!(
         (4..=6).contains(&widths.len()),
@@ -350,6 +355,62 @@ fn a_faulty_wire_costs_retries_not_the_session() {
         "the faults showed: {st:?}"
     );
     println!("{answered} of 30 pin state queries answered through 1 % faults: {st:?}");
+}
+
+#[test]
+fn an_unplugged_board_comes_back_with_its_setup() {
+    const SERVO: u8 = 9; // D9 = PB1
+    const MIDDLE_US: f64 = 544.0 + (2400.0 - 544.0) / 2.0;
+    let inner = EmulatedLink::open_image(image(), LinkProfile::Uart, 1).expect("image");
+    let mut faults = FaultConfig::none(3);
+    faults.unplugs = vec![Unplug { at: Duration::from_millis(400), after: Duration::from_millis(700) }];
+    let mut s = FirmataSession::open(FaultyLink::new(inner, faults), FirmataConfig::default()).expect("handshake");
+    s.servo_config(SERVO, 544, 2400).expect("servo config");
+    s.servo_write(SERVO, 90).expect("servo write");
+    s.sampling_interval(50).expect("interval");
+    s.link_mut().inner_mut().board_mut().set_adc_voltage(1, 2.0).expect("ADC1");
+    let mut reads = 0;
+    while s.link().now() < Duration::from_millis(2_000) {
+        let v = s.analog_read(1).expect("every read completes across the unplug");
+        assert!((f64::from(v) - adc_counts(2.0)).abs() <= 1.0, "2.0 V read as {v}");
+        reads += 1;
+    }
+    assert_eq!(s.link().unplugs(), 1);
+    assert_eq!(s.stats().reconnects, 1, "{:?}", s.stats());
+    assert!(reads >= 15, "{reads} reads in 2 s at 50 ms");
+    // The board was power-cycled by the replug and told its servo again: the pulse is back.
+    let mut edges: Vec<PinEdge> = Vec::new();
+    s.link_mut().inner_mut().board_mut().drain_pin_edges(&mut edges);
+    edges.clear();
+    s.poll(Duration::from_millis(100)).expect("five 20 ms frames");
+    s.link_mut().inner_mut().board_mut().drain_pin_edges(&mut edges);
+    let widths = pulse_widths_us(&edges, Pin::new(PortName::B, 1));
+    assert!((4..=6).contains(&widths.len()), "{} pulses in 100 ms after the replug", widths.len());
+    assert!(widths.iter().all(|w| (w - MIDDLE_US).abs() <= SERVO_TOLERANCE_US), "{widths:?}");
+    assert_eq!(s.info().firmware, "io-server-firmata");
+}
+
+#[test]
+fn a_board_that_never_comes_back_is_a_gone_error() {
+    let inner = EmulatedLink::open_image(image(), LinkProfile::Uart, 1).expect("image");
+    let mut faults = FaultConfig::none(3);
+    faults.unplugs = vec![Unplug { at: Duration::from_millis(10), after: Duration::from_secs(3_600) }];
+    let config = FirmataConfig {
+        reconnect: Reconnect { timeout: Duration::from_secs(3), ..Reconnect::default() },
+        ..FirmataConfig::default()
+    };
+    let mut s = FirmataSession::open(FaultyLink::new(inner, faults), config).expect("handshake");
+    s.link_mut().pause(Duration::from_millis(20));
+    let err = s.capabilities().unwrap_err();
+    let FirmataSessionError::Gone { waited, .. } = err else { panic!("{err:?}") };
+    assert!(waited >= Duration::from_secs(3) && waited < Duration::from_secs(6), "{waited:?}");
+    let config = FirmataConfig { reconnect: Reconnect::OFF, ..FirmataConfig::default() };
+    let inner = EmulatedLink::open_image(image(), LinkProfile::Uart, 1).expect("image");
+    let mut faults = FaultConfig::none(3);
+    faults.unplugs = vec![Unplug { at: Duration::from_millis(10), after: Duration::from_secs(1) }];
+    let mut s = FirmataSession::open(FaultyLink::new(inner, faults), config).expect("handshake");
+    s.link_mut().pause(Duration::from_millis(20));
+    assert!(matches!(s.capabilities(), Err(FirmataSessionError::Link(LinkError::Gone { .. }))));
 }
 
 #[test]

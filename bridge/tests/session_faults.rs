@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 use std::time::Duration;
-use tether_bridge::link::{EmulatedLink, FaultConfig, FaultCounts, FaultyLink, Link, LinkProfile, Unplug};
+use tether_bridge::link::{EmulatedLink, FaultConfig, FaultCounts, FaultyLink, Link, LinkProfile, Reconnect, Unplug};
 use tether_bridge::session::{Session, SessionConfig, SessionError, SessionStats};
 use tether_emulator::board::{Pin, PortName};
 
@@ -155,7 +155,7 @@ fn unplugged_mid_run_the_session_reconnects_and_the_run_goes_on() {
 fn a_device_that_never_comes_back_is_a_gone_error() {
     let mut cfg = FaultConfig::none(1);
     cfg.unplugs = vec![Unplug { at: Duration::from_millis(10), after: Duration::from_secs(3_600) }];
-    let config = SessionConfig { reconnect_timeout: Duration::from_secs(5), ..quick() };
+    let config = SessionConfig { reconnect: Reconnect { timeout: Duration::from_secs(5), ..Reconnect::default() }, ..quick() };
     let mut s = Session::open(FaultyLink::new(alice(), cfg), config).expect("handshake");
     s.link_mut().pause(Duration::from_millis(20));
     let err = s.ping().unwrap_err();

@@ -7,7 +7,7 @@ use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;
-use tether_bridge::link::{Link, LinkError, TtyLink};
+use tether_bridge::link::{Link, LinkError, Reconnect, TtyLink};
 use tether_bridge::session::{Session, SessionConfig, SessionError};
 use tether_protocol::PinMode;
 
@@ -55,7 +55,7 @@ fn config() -> SessionConfig {
 fn every_request_over_a_pty_with_the_real_serial_code() {
     let emu = Emulator::start();
     let link = TtyLink::open(&emu.pty, 115_200).expect("open the pty");
-    let mut s = Session::open(link, SessionConfig { reconnect: false, ..config() }).expect("handshake over the pty");
+    let mut s = Session::open(link, SessionConfig { reconnect: Reconnect::OFF, ..config() }).expect("handshake over the pty");
     assert_eq!(s.info().firmware, "io-srv-alice");
     assert_eq!(s.identify().expect("identify").firmware, "io-srv-alice");
     for _ in 0..10 {
@@ -126,6 +126,6 @@ fn a_dead_pty_is_gone_not_a_hang() {
         }
     };
     assert!(matches!(err, LinkError::Gone { .. }), "{err:?}");
-    let err = Session::open(link, SessionConfig { reconnect: false, ..config() }).unwrap_err();
+    let err = Session::open(link, SessionConfig { reconnect: Reconnect::OFF, ..config() }).unwrap_err();
     assert!(matches!(err, SessionError::Link(LinkError::Gone { .. })), "{err:?}");
 }

@@ -10,7 +10,7 @@ use tether_protocol::firmata::EncodeError;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum FirmataSessionError {
-    /// The link failed (a Firmata session does not reconnect: reopen it and open a new one).
+    /// The link failed in a way reopening cannot mend (or reconnecting is off).
     #[error(transparent)]
     Link(#[from] LinkError),
     /// The handshake got no firmware report (and protocol version) in time: wrong port, wrong
@@ -41,6 +41,14 @@ pub enum FirmataSessionError {
         attempts: u32,
         /// The per-attempt timeout.
         timeout: Duration,
+    },
+    /// The board went away and did not come back within the reconnect time.
+    #[error("{link} went away and did not come back within {waited:?}: check the cable and the port")]
+    Gone {
+        /// The link.
+        link: String,
+        /// How long reconnecting tried.
+        waited: Duration,
     },
     /// An argument that the Firmata wire cannot carry (a pin above 127, a channel or port above
     /// 15, a value above 16383 in a 14-bit field); nothing was sent.

@@ -14,17 +14,23 @@
 //!   channel and returns the next report of it; [`FirmataSession::digital_read`] turns on
 //!   reporting of the pin's port and returns its latest level.
 //! * Bytes the codec cannot read are counted in [`FirmataStats`] and dropped, never fatal.
+//! * **Reconnection** ([`FirmataConfig::reconnect`]): when the link reports the board gone (EOF,
+//!   EIO, an unplugged cable), the session reopens it with backoff, redoes the handshake and tells
+//!   the board again what it had been told (pin modes, servo ranges, outputs, reporting, sampling
+//!   interval: a Firmata board forgets them on reset), then carries on with the call it was in.
 //!
 //! Firmata has no sequence numbers and no ping, so a reply is matched by its kind (and pin).
 //! Time is the link's clock, so over an emulated link a session is deterministic.
 
 mod error;
+mod setup;
 mod state;
 
 pub use error::FirmataSessionError;
 pub use state::{CHANNELS, FirmataConfig, FirmataInfo, FirmataStats};
 
-use crate::link::Link;
+use crate::link::{Backoff, Link, LinkError};
+use setup::Setup;
 use state::Latest;
 use std::time::Duration;
 use tether_protocol::firmata::{
@@ -41,6 +47,8 @@ const READ_CHUNK: usize = 256;
 const CAPTURE: usize = 32;
 /// Room for one host-to-board message (the longest a session sends is a servo config, 8 bytes).
 const SEND_BUF: usize = 32;
+/// Reconnections one call may go through before the session gives up on the board.
+const MAX_RECONNECTS_PER_CALL: u32 = 8;
 /// Pins in a digital port.
 const PORT_PINS: u8 = 8;
 /// Values of `ANALOG_MESSAGE` (`E0|pin`) only reach pins 0..=15; beyond, extended analog.
@@ -67,6 +75,10 @@ pub struct FirmataSession<L> {
     digital_on: u16,
     /// While Some, raw bytes read are kept here (the handshake's evidence).
     capture: Option<Vec<u8>>,
+    /// What the board has been told, to tell it again after a reconnect.
+    setup: Setup,
+    /// Set when a read reconnected, so the wait it was in starts over.
+    reconnected: bool,
 }
 
 impl<L: Link> FirmataSession<L> {
@@ -89,6 +101,8 @@ impl<L: Link> FirmataSession<L> {
             analog_on: 0,
             digital_on: 0,
             capture: Some(Vec::with_capacity(CAPTURE)),
+            setup: Setup::default(),
+            reconnected: false,
         };
         s.handshake()?;
         Ok(s)
@@ -124,15 +138,15 @@ impl<L: Link> FirmataSession<L> {
             }
             if now >= next_ask {
                 if self.latest.protocol.is_none() {
-                    self.send("protocol version query", &Message::ProtocolVersionQuery)?;
+                    self.send_raw("protocol version query", &Message::ProtocolVersionQuery)?;
                 }
                 if self.latest.firmware.is_none() {
-                    self.send("firmware query", &Message::FirmwareQuery)?;
+                    self.send_raw("firmware query", &Message::FirmwareQuery)?;
                 }
                 asked += 1;
                 next_ask = now + self.config.query_retry;
             }
-            self.next_message(next_ask.min(deadline))?;
+            self.next_raw(next_ask.min(deadline))?;
         }
     }
 
@@ -368,7 +382,9 @@ impl<L: Link> FirmataSession<L> {
         } else {
             1
         };
-        for attempt in 0..attempts {
+        let mut attempt = 0;
+        let mut reconnects = 0;
+        while attempt < attempts {
             if let Some(q) = query {
                 if attempt > 0 {
                     self.stats.retries += 1;
@@ -381,6 +397,12 @@ impl<L: Link> FirmataSession<L> {
                     return Ok(m);
                 }
             }
+            if std::mem::take(&mut self.reconnected) && reconnects < MAX_RECONNECTS_PER_CALL {
+                // The attempt died with the link; it does not count against the retries.
+                reconnects += 1;
+                continue;
+            }
+            attempt += 1;
         }
         Err(self.timeout(request, attempts))
     }
@@ -393,8 +415,80 @@ impl<L: Link> FirmataSession<L> {
         }
     }
 
+    /// Sends one message, reconnecting if the board is gone (and then sending it again: every
+    /// message a session sends is idempotent). Settings are kept for replay after a reconnect.
+    fn send(&mut self, request: &'static str, message: &Message) -> Result<(), FirmataSessionError> {
+        self.setup.record(message);
+        let mut reconnects = 0;
+        loop {
+            match self.send_raw(request, message) {
+                Err(FirmataSessionError::Link(e)) if reconnects < MAX_RECONNECTS_PER_CALL => {
+                    reconnects += 1;
+                    self.recover(e)?;
+                }
+                done => return done,
+            }
+        }
+    }
+
+    /// The next message from the board by `deadline`, as [`Self::next_raw`]; if the board went
+    /// away, reconnects and returns `None` with `reconnected` set.
+    fn next_message(&mut self, deadline: Duration) -> Result<Option<Message>, FirmataSessionError> {
+        match self.next_raw(deadline) {
+            Err(FirmataSessionError::Link(e)) => {
+                self.recover(e)?;
+                self.reconnected = true;
+                Ok(None)
+            }
+            read => read,
+        }
+    }
+
+    /// The board went away: reopen with backoff, redo the handshake, tell the board its setup
+    /// again; or give up with the link's error or [`FirmataSessionError::Gone`].
+    fn recover(&mut self, error: LinkError) -> Result<(), FirmataSessionError> {
+        if !self.config.reconnect.enabled || !error.is_gone() {
+            return Err(error.into());
+        }
+        let mut backoff = Backoff::start(&self.link, self.config.reconnect);
+        loop {
+            if let Err(waited) = backoff.pause(&mut self.link) {
+                return Err(FirmataSessionError::Gone { link: self.link.describe(), waited });
+            }
+            match self.link.reopen() {
+                Ok(()) => {}
+                Err(e) if e.is_transient() => continue,
+                Err(e) => return Err(e.into()),
+            }
+            // A half-read message of the old connection is garbage now.
+            *self.parser = Parser::new(Direction::FromBoard);
+            self.rx_pos = 0;
+            self.rx_len = 0;
+            self.latest.protocol = None;
+            self.latest.firmware = None;
+            self.capture = Some(Vec::with_capacity(CAPTURE));
+            match self.handshake().and_then(|()| self.replay_setup()) {
+                Ok(()) => {
+                    self.stats.reconnects += 1;
+                    return Ok(());
+                }
+                Err(FirmataSessionError::Link(e)) if e.is_transient() => continue,
+                Err(FirmataSessionError::NoHandshake { .. }) => continue,
+                Err(e) => return Err(e),
+            }
+        }
+    }
+
+    /// Tells a board that has just been reopened what this session had told it.
+    fn replay_setup(&mut self) -> Result<(), FirmataSessionError> {
+        for message in self.setup.replay() {
+            self.send_raw("setup replay", &message)?;
+        }
+        Ok(())
+    }
+
     /// Encodes and sends one message.
-    fn send(
+    fn send_raw(
         &mut self,
         request: &'static str,
         message: &Message,
@@ -410,7 +504,7 @@ impl<L: Link> FirmataSession<L> {
 
     /// The next message from the board, read by `deadline` on the link's clock; `None` if none
     /// came. Codec errors are counted and dropped.
-    fn next_message(&mut self, deadline: Duration) -> Result<Option<Message>, FirmataSessionError> {
+    fn next_raw(&mut self, deadline: Duration) -> Result<Option<Message>, FirmataSessionError> {
         loop {
             while let Some(&byte) = self
                 .rx

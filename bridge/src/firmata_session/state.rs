@@ -1,6 +1,7 @@
 //! What a Firmata session knows about its board and what it counted: the handshake's result,
 //! the latest reports, and the codec errors it dropped.
 
+use crate::link::Reconnect;
 use std::time::Duration;
 use tether_protocol::firmata::{FirmataError, Message};
 
@@ -22,6 +23,8 @@ pub struct FirmataConfig {
     pub query_retry: Duration,
     /// How long the handshake tries in all.
     pub handshake_timeout: Duration,
+    /// Whether and how long to reopen the link when the board goes away.
+    pub reconnect: Reconnect,
 }
 
 impl Default for FirmataConfig {
@@ -32,6 +35,7 @@ impl Default for FirmataConfig {
             version_wait: Duration::from_secs(2),
             query_retry: Duration::from_millis(500),
             handshake_timeout: Duration::from_secs(5),
+            reconnect: Reconnect::default(),
         }
     }
 }
@@ -67,6 +71,8 @@ pub struct FirmataStats {
     pub strings: u64,
     /// Messages a session does not use (unknown sysex, a reset echoed...), dropped.
     pub ignored: u64,
+    /// Times the board went away and the session brought it back.
+    pub reconnects: u64,
 }
 
 /// The board's latest reports, updated by every message read.

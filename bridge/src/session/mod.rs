@@ -26,7 +26,7 @@ pub use error::SessionError;
 pub use info::{ActDone, DeviceInfo, Observation, Pong, QTableChunk, Report, RewardStats};
 pub use stats::SessionStats;
 
-use crate::link::{Link, LinkError};
+use crate::link::{Backoff, Link, LinkError, Reconnect};
 use request::Expect;
 use std::collections::VecDeque;
 use std::time::Duration;
@@ -59,14 +59,8 @@ pub struct SessionConfig {
     pub identity_retry: Duration,
     /// How long the handshake tries in all (an Uno takes 1-2 s to boot after the port opens).
     pub handshake_timeout: Duration,
-    /// Whether to reopen the link when the device goes away.
-    pub reconnect: bool,
-    /// How long reconnecting tries before giving up.
-    pub reconnect_timeout: Duration,
-    /// First wait between reopen attempts; it doubles up to `max_backoff`.
-    pub backoff: Duration,
-    /// Longest wait between reopen attempts.
-    pub max_backoff: Duration,
+    /// Whether and how long to reopen the link when the device goes away.
+    pub reconnect: Reconnect,
     /// Reports kept for the caller at most; older ones are dropped and counted.
     pub max_reports: usize,
 }
@@ -80,10 +74,7 @@ impl Default for SessionConfig {
             identity_wait: Duration::from_millis(250),
             identity_retry: Duration::from_millis(500),
             handshake_timeout: Duration::from_secs(3),
-            reconnect: true,
-            reconnect_timeout: Duration::from_secs(30),
-            backoff: Duration::from_millis(50),
-            max_backoff: Duration::from_secs(2),
+            reconnect: Reconnect::default(),
             max_reports: 256,
         }
     }
@@ -448,21 +439,17 @@ impl<L: Link> Session<L> {
 
     /// The device went away: reopen with backoff and redo the handshake, or give up.
     fn recover(&mut self, error: LinkError) -> Result<(), SessionError> {
-        if !self.config.reconnect || !error.is_gone() {
+        if !self.config.reconnect.enabled || !error.is_gone() {
             return Err(error.into());
         }
-        let start = self.link.now();
-        let mut backoff = self.config.backoff;
+        let mut backoff = Backoff::start(&self.link, self.config.reconnect);
         loop {
-            let waited = self.link.now().saturating_sub(start);
-            if waited >= self.config.reconnect_timeout {
+            if let Err(waited) = backoff.pause(&mut self.link) {
                 return Err(SessionError::Gone { link: self.link.describe(), waited });
             }
-            self.link.pause(backoff);
-            backoff = (backoff * 2).min(self.config.max_backoff);
             match self.link.reopen() {
                 Ok(()) => {}
-                Err(e) if retryable(&e) => continue,
+                Err(e) if e.is_transient() => continue,
                 Err(e) => return Err(e.into()),
             }
             match self.handshake() {
@@ -470,7 +457,7 @@ impl<L: Link> Session<L> {
                     self.stats.reconnects += 1;
                     return Ok(());
                 }
-                Err(SessionError::Link(e)) if retryable(&e) => continue,
+                Err(SessionError::Link(e)) if e.is_transient() => continue,
                 Err(SessionError::NoIdentity { .. }) => continue,
                 Err(e) => return Err(e),
             }
@@ -667,10 +654,4 @@ impl<L: Link> Session<L> {
             (other, _) => Err(self.wrong("RewardStatsRead", &other)),
         }
     }
-}
-
-/// Errors worth another reopen attempt: the device is not back yet, or udev has not yet given the
-/// new node its group.
-fn retryable(e: &LinkError) -> bool {
-    e.is_gone() || matches!(e, LinkError::Busy { .. } | LinkError::PermissionDenied { .. })
 }
