@@ -9,7 +9,7 @@
 //! constraint), ties broken at random. [`Learner::table`] is the dense table for `history = 0`, and the
 //! projection on the most recent state (mean over visited sequences ending in it) otherwise.
 
-use super::pas::model::{Outcome, WorldModel};
+use super::pas::model::{Outcome, SavedExperience, WorldModel};
 use super::pas::sequence::{MAX_DEPTH, MAX_SYMBOL, Sequence, current};
 use super::{LearnError, Learner, QTable, Rng, Schedule, Transition, check_bounds};
 use serde::{Deserialize, Serialize};
@@ -70,7 +70,7 @@ struct Saved {
     states: usize,
     actions: usize,
     values: Vec<(u64, Vec<f64>)>,
-    model: Vec<(u64, usize, f64, u64, bool)>,
+    model: Vec<SavedExperience>,
     history: Vec<(u8, u8)>,
     rng: u64,
     steps: u64,
@@ -284,11 +284,7 @@ impl Learner for DynaQ {
             states: self.states,
             actions: self.actions,
             values: self.values.iter().map(|(k, r)| (*k, r.clone())).collect(),
-            model: self
-                .model
-                .experiences()
-                .map(|(s, a, o)| (s, a, o.reward, o.next, o.terminal))
-                .collect(),
+            model: self.model.saved(),
             history: self.sequence.pairs().collect(),
             rng: self.rng.state(),
             steps: self.steps,
@@ -330,22 +326,7 @@ impl Learner for DynaQ {
             }
             fresh.values.insert(key, row);
         }
-        for (state, action, reward, next, terminal) in s.model {
-            if action >= s.actions || !reward.is_finite() {
-                return Err(bad(format!(
-                    "a model entry of state {state:#x} has action {action}, reward {reward}"
-                )));
-            }
-            fresh.model.record(
-                state,
-                action,
-                Outcome {
-                    reward,
-                    next,
-                    terminal,
-                },
-            );
-        }
+        fresh.model = WorldModel::restore(s.model, s.actions).map_err(bad)?;
         for (st, a) in s.history {
             fresh.sequence.push(st.into(), a.into());
         }

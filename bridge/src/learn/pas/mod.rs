@@ -32,7 +32,7 @@ pub mod sequence;
 pub mod similar;
 
 use super::{LearnError, Learner, QTable, Rng, Transition, check_bounds, q::QLearner};
-use model::{Outcome, WorldModel};
+use model::{Outcome, SavedExperience, WorldModel};
 use sequence::{MAX_DEPTH, Sequence, current};
 use serde::{Deserialize, Serialize};
 use similar::Similar;
@@ -124,7 +124,7 @@ struct Saved {
     learner: String,
     config: PasConfig,
     values: Vec<(u64, Row)>,
-    model: Vec<(u64, usize, f64, u64, bool)>,
+    model: Vec<SavedExperience>,
     history: Vec<(u8, u8)>,
     rng: u64,
     steps: u64,
@@ -408,11 +408,7 @@ impl Learner for PasLearner {
             learner: NAME.into(),
             config: self.config,
             values: self.values.iter().map(|(k, r)| (*k, *r)).collect(),
-            model: self
-                .model
-                .experiences()
-                .map(|(s, a, o)| (s, a, o.reward, o.next, o.terminal))
-                .collect(),
+            model: self.model.saved(),
             history: self.history.pairs().collect(),
             rng: self.rng.state(),
             steps: self.steps,
@@ -453,22 +449,7 @@ impl Learner for PasLearner {
                 }
             }
         }
-        for (state, action, reward, next, terminal) in s.model {
-            if action >= ACTIONS || !reward.is_finite() {
-                return Err(bad(format!(
-                    "a model entry of state {state:#x} has action {action}, reward {reward}"
-                )));
-            }
-            fresh.model.record(
-                state,
-                action,
-                Outcome {
-                    reward,
-                    next,
-                    terminal,
-                },
-            );
-        }
+        fresh.model = WorldModel::restore(s.model, ACTIONS).map_err(bad)?;
         for (p, a) in s.history {
             fresh.history.push(p.into(), a.into());
         }

@@ -88,7 +88,33 @@ impl WorldModel {
             .iter()
             .filter_map(|&(s, a)| self.outcomes.get(&(s, a)).map(|o| (s, a, *o)))
     }
+
+    /// The model as a learner's save keeps it: `(state, action, reward, next, terminal)` in the order
+    /// first seen.
+    pub fn saved(&self) -> Vec<SavedExperience> {
+        self.experiences()
+            .map(|(s, a, o)| (s, a, o.reward, o.next, o.terminal))
+            .collect()
+    }
+
+    /// A model rebuilt from [`Self::saved`]'s entries; an entry with an action outside `0..actions`
+    /// or a reward that is not finite is refused, with what was wrong.
+    pub fn restore(saved: Vec<SavedExperience>, actions: usize) -> Result<Self, String> {
+        let mut model = Self::default();
+        for (state, action, reward, next, terminal) in saved {
+            if action >= actions || !reward.is_finite() {
+                return Err(format!(
+                    "a model entry of state {state:#x} has action {action}, reward {reward}"
+                ));
+            }
+            model.record(state, action, Outcome { reward, next, terminal });
+        }
+        Ok(model)
+    }
 }
+
+/// One experience as saved: `(state, action, reward, next, terminal)`.
+pub type SavedExperience = (u64, usize, f64, u64, bool);
 
 #[cfg(test)]
 mod tests {
