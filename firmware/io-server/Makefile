@@ -1,4 +1,5 @@
-# firmware/io-server: the io-server program for the ATmega328P.
+# firmware/io-server: the io-server program for the ATmega328P (this part) and the PIC16F877
+# (Makefile.pic, `make pic`).
 #
 #   make                 build io-server-$(ROBOT) (ROBOT=alice by default)
 #   make ROBOT=qbert     the same with robots/qbert.h
@@ -30,7 +31,7 @@ LIB = ../lib
 LIB_SRC = $(LIB)/tether_crc.c $(LIB)/tether_cobs.c $(LIB)/tether_pc.c \
           $(LIB)/tether_frame.c $(LIB)/tether_stream.c \
           $(LIB)/tether_msg_req.c $(LIB)/tether_msg_rep.c
-SRC = main.c uart.c clock.c pins.c servo.c encoder.c robot.c counters.c
+SRC = main.c io_core.c uart.c clock.c pins.c servo.c encoder.c robot.c counters.c
 HDR = $(wildcard *.h robots/*.h $(LIB)/*.h)
 
 CFLAGS  = -std=c99 -Wall -Wextra -Werror -pedantic -mmcu=atmega328p \

@@ -163,6 +163,26 @@ uint16_t pins_adc(uint8_t channel)
     return ADC; /* ADCL first, then ADCH: avr-gcc reads the pair in order */
 }
 
+uint8_t pins_caps(uint8_t pin)
+{
+    pin_loc_t loc;
+    uint8_t caps = 0;
+    if (pins_locate(pin, &loc)) {
+        caps = TETHER_PINCAP_INPUT | TETHER_PINCAP_OUTPUT | TETHER_PINCAP_INPUT_PULLUP
+            | TETHER_PINCAP_SERVO;
+        if (pin >= PINS_FIRST_PORTC) {
+            caps |= TETHER_PINCAP_ANALOG;
+        }
+        /* The PWM pins spelt out, not is_pwm_pin: a third call would stop
+         * avr-gcc inlining it, and change crawler-q's and Firmata's images. */
+        if (pin == PWM_PIN_OC2B || pin == PWM_PIN_OC0B || pin == PWM_PIN_OC0A
+            || pin == PWM_PIN_OC2A) {
+            caps |= TETHER_PINCAP_PWM;
+        }
+    }
+    return caps;
+}
+
 uint8_t pins_port_levels(uint8_t port)
 {
     uint8_t levels = 0;

@@ -66,6 +66,64 @@ uint8_t robot_act(uint8_t action)
     return TETHER_CODE_NONE;
 }
 
+#elif defined(ROBOT_KIND_HBRIDGE)
+
+/* Each wheel's H-bridge has a forward and a backward input (compact-q's
+ * wiring on the PIC16F877). */
+#define ROBOT_MOTOR_COUNT 4u
+static const uint8_t sensor_channels[] = ROBOT_SENSOR_CHANNELS;
+static const uint8_t motor_pins[ROBOT_MOTOR_COUNT] = ROBOT_MOTOR_PINS;
+/* {left forward, left backward, right forward, right backward} */
+static const uint8_t actions[ROBOT_ACTION_COUNT][ROBOT_MOTOR_COUNT] = ROBOT_ACTIONS;
+
+void robot_init(void)
+{
+    uint8_t i;
+    for (i = 0; i < ROBOT_MOTOR_COUNT; i++) {
+        (void)pins_write(motor_pins[i], 0u);
+        (void)pins_set_mode(motor_pins[i], TETHER_PIN_OUTPUT);
+    }
+    (void)pins_set_mode(ROBOT_STEP_PIN, TETHER_PIN_OUTPUT);
+    encoder_init(ROBOT_ENCODER_COUNT);
+}
+
+void robot_observe(tether_observation_t *obs)
+{
+    uint8_t i;
+    obs->sensor_count = ROBOT_SENSOR_COUNT;
+    for (i = 0; i < ROBOT_SENSOR_COUNT; i++) {
+        obs->sensors[i] = pins_adc(sensor_channels[i]);
+    }
+    obs->encoder_count = ROBOT_ENCODER_COUNT;
+    for (i = 0; i < ROBOT_ENCODER_COUNT; i++) {
+        obs->encoders[i] = encoder_count(i);
+    }
+    obs->millis = clock_millis();
+}
+
+uint8_t robot_act(uint8_t action)
+{
+    uint8_t i;
+    uint8_t level;
+    if (action >= ROBOT_ACTION_COUNT) {
+        return TETHER_CODE_OUT_OF_RANGE;
+    }
+    /* Inputs that go low first, then those that go high: one wheel never
+     * has both inputs high, not even for an instruction. */
+    for (level = 0; level < 2u; level++) {
+        for (i = 0; i < ROBOT_MOTOR_COUNT; i++) {
+            if (actions[action][i] == level) {
+                (void)pins_write(motor_pins[i], level);
+            }
+        }
+    }
+    /* A wheel counts backwards while its backward input is high. */
+    encoder_set_forward(0, (uint8_t)(actions[action][1] == 0u));
+    encoder_set_forward(1, (uint8_t)(actions[action][3] == 0u));
+    step_marker();
+    return TETHER_CODE_NONE;
+}
+
 #elif defined(ROBOT_KIND_ARM)
 
 static const uint8_t joint_pins[2] = {ROBOT_SHOULDER_PIN, ROBOT_ELBOW_PIN};
@@ -113,5 +171,5 @@ uint8_t robot_act(uint8_t action)
 }
 
 #else
-#error "the robot header defines neither ROBOT_KIND_WHEELS nor ROBOT_KIND_ARM"
+#error "the robot header defines none of ROBOT_KIND_WHEELS, _HBRIDGE, _ARM"
 #endif

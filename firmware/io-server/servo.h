@@ -13,7 +13,12 @@
 #include <stdint.h>
 
 /** Servos driven at once (Timer1 slots). */
+#if defined(__SDCC_pic14)
+/** Servos driven at once: 2 on the PIC16F877 (its 368 bytes of RAM). */
+#define SERVO_SLOTS 2u
+#else
 #define SERVO_SLOTS 4u
+#endif
 /** The frame: one pulse per servo every 20 ms. */
 #define SERVO_FRAME_US 20000u
 /** Defaults of SetPinMode(Servo): the Arduino Servo library's. */

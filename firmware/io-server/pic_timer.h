@@ -1,0 +1,45 @@
+/*
+ * pic_timer.h - TMR1 and CCP1 on the PIC16F877: the one timer behind both
+ * clock.h (device time) and servo.h (servo pulses), the state the interrupt
+ * shares with them, and that interrupt's part (PIC_TIMER_ISR, expanded in
+ * the one interrupt routine of pic_main.c).
+ *
+ * TMR1 counts instruction cycles (1 us at 4 MHz, prescaler 1:1) and CCP1 in
+ * compare mode with the special event trigger (CCP1CON 1011) resets it at
+ * every match, so each match ends an interval of exactly CCPR1 counts (as
+ * the emulator models the trigger, firmware/compact-q does the same; on
+ * silicon the reset may come one count later) and raises CCP1IF.  The
+ * intervals make a 20 ms servo frame: each attached servo's pulse in turn,
+ * its pin high for the whole interval, then the rest of the frame with no
+ * pin high.  The interrupt works one interval ahead, as servo.c's does on
+ * the ATmega328P: at each match it clears the pin of the interval that
+ * ended and sets the one of the interval it prepared before, first thing,
+ * so both edges of a pulse come at the same fixed latency after their
+ * matches; then it loads CCPR1 and prepares the interval after.
+ *
+ * Why CCP compare and software pins rather than CCP's PWM: the PWM runs on
+ * TMR2, whose longest period at 4 MHz is 4.1 ms (prescaler 16, PR2 255),
+ * where a servo wants 20 ms; and only two pins (RC1, RC2) have a CCP output.
+ * This way any digital pin takes a servo, with the width to the microsecond.
+ *
+ * Device time is the sum of the intervals that ended plus TMR1, so the
+ * clock needs no timer of its own and never drifts from the frames; it
+ * wraps after 2^32 us (71.6 minutes), and clock_millis with it.
+ */
+#ifndef IO_PIC_TIMER_H
+#define IO_PIC_TIMER_H
+
+#include <stdint.h>
+
+#include "pic16f877.h"
+
+/** Microseconds of the intervals that ended (the interrupt adds each). */
+extern uint32_t timer_us;
+/** Length of the interval running now (CCPR1). */
+extern uint16_t timer_cur_top;
+
+/** The interval that just ended: clock bookkeeping, pins, the next
+ *  interval (pic_timer.c).  Called from the interrupt only. */
+void timer_isr_body(void);
+
+#endif /* IO_PIC_TIMER_H */
