@@ -75,3 +75,32 @@ size:
 
 clean:
 	rm -rf $(ABS_BUILD)
+
+# ---- PIC16F877 (work in progress: does not fit yet, see README.md "PIC16F877") ----
+#   make pic-fit   compile the one-module PIC build (io_pic16f877.c, sdcc pic14 from
+#                  tools/build-sdcc-pic14.sh), try to link it for the chip, and link it against an
+#                  enlarged linker script (one more data bank, one more code page) to say what it needs.
+TETHER_SDCC_PIC14_DIR ?= $(HOME)/.cache/tether/sdcc-pic14
+PIC_SDCC   = $(TETHER_SDCC_PIC14_DIR)/bin/sdcc
+PIC_P14LIB = $(TETHER_SDCC_PIC14_DIR)/share/sdcc/lib/pic14
+PIC_LKR    = /usr/share/gputils/lkr/16f877_g.lkr
+PIC_FLAGS  = -mpic14 -p16f877 --std-c99 --no-warn-non-free -I. -I$(LIB) -I../compact-q -I../pic14 \
+             -DROBOT_HEADER='"robots/alice_pic16f877.h"'
+PIC_BIG_BANKS = DATABANK NAME=gpr3 START=0x190 END=0x1EF\nDATABANK NAME=gprx START=0x220 END=0x26F
+PIC_BIG_PAGES = CODEPAGE NAME=page3 START=0x1800 END=0x1FFF\nCODEPAGE NAME=pagex START=0x2800 END=0x2FFF
+
+.PHONY: pic-fit
+pic-fit:
+	@mkdir -p $(ABS_BUILD)/pic
+	@$(PIC_SDCC) $(PIC_FLAGS) -c io_pic16f877.c -o $(ABS_BUILD)/pic/io_pic16f877.o
+	@gpvo $(ABS_BUILD)/pic/io_pic16f877.o | awk '/^Size of Section/{s=$$4} /Executable code/{c+=s} \
+	  /Uninitialized data/{d+=s} END{printf "io-server (PIC16F877): the module alone needs %d bytes of data (of 368) and %d words of code (of 8192), before libsdcc\n", d, c/2}'
+	@sed -e 's/^DATABANK   NAME=gpr3 .*/$(PIC_BIG_BANKS)/' -e 's/^CODEPAGE   NAME=page3 .*/$(PIC_BIG_PAGES)/' \
+	  $(PIC_LKR) >$(ABS_BUILD)/pic/big.lkr
+	@cd $(ABS_BUILD)/pic && if gplink -m -s $(PIC_LKR) -o io-server-alice.hex io_pic16f877.o \
+	  $(PIC_P14LIB)/libsdcc.lib $(PIC_P14LIB)/pic16f877.lib >link.txt 2>&1; then \
+	  echo "io-server (PIC16F877): LINKED ($(ABS_BUILD)/pic/io-server-alice.hex)"; \
+	else echo "io-server (PIC16F877): does not link:"; sed 's/^/  /' link.txt; fi
+	@cd $(ABS_BUILD)/pic && gplink -q -m -s big.lkr -o big.hex io_pic16f877.o \
+	  $(PIC_P14LIB)/libsdcc.lib $(PIC_P14LIB)/pic16f877.lib && \
+	  echo "with the enlarged linker script it $$(python3 $(abspath ../float-q/mapsum.py) big.map io_pic16f877)"

@@ -117,38 +117,41 @@ static uint8_t rep_byte(void)
     return v;
 }
 
+/* The field being encoded, byte by byte (constant indexes into a union
+ * cost sdcc's pic14 code no pointer and no shift). */
+static union {
+    uint32_t v;
+    uint8_t b[4];
+} acc;
+
 /* One field of `type` from io_rep, as postcard writes it. */
 static void put_field(uint8_t type)
 {
-    uint8_t i;
-    uint8_t n = (type == F_U16 || type == F_I16) ? 2u : (type == F_U8 ? 1u : 4u);
     uint8_t neg;
-    cq_v32 = 0u;
-    for (i = 0; i < n; i++) {
-        cq_v32 |= (uint32_t)rep_byte() << 24;
-        if (i + 1u < n) {
-            cq_v32 >>= 8;
-        }
+    acc.v = 0u;
+    acc.b[0] = rep_byte();
+    if (type == F_U8) {
+        cq_put_u8(acc.b[0]);
+        return;
     }
-    /* n bytes landed at the top: move them down. */
-    for (i = n; i < 4u; i++) {
-        cq_v32 >>= 8;
+    acc.b[1] = rep_byte();
+    if (type == F_U32 || type == F_I32) {
+        acc.b[2] = rep_byte();
+        acc.b[3] = rep_byte();
     }
     if (type == F_I16 || type == F_I32) {
-        neg = (type == F_I16) ? (uint8_t)((cq_v32 >> 15) & 1u) : (uint8_t)((cq_v32 >> 31) & 1u);
-        cq_v32 <<= 1;
+        neg = (uint8_t)((type == F_I16 ? acc.b[1] : acc.b[3]) & 0x80u);
+        acc.v <<= 1;
         if (neg) {
-            cq_v32 = ~cq_v32;
+            acc.v = ~acc.v;
         }
         if (type == F_I16) {
-            cq_v32 &= 0xFFFFu;
+            acc.b[2] = 0u;
+            acc.b[3] = 0u;
         }
     }
-    if (type == F_U8) {
-        cq_put_u8((uint8_t)cq_v32);
-    } else {
-        cq_put_u32();
-    }
+    cq_v32 = acc.v;
+    cq_put_u32();
 }
 
 /** Encodes io_rep as a frame and sends it (the cycle measurements stop

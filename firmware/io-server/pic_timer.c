@@ -23,6 +23,8 @@ static uint16_t slot_min[SERVO_SLOTS];
 static uint16_t slot_max[SERVO_SLOTS];
 
 uint32_t timer_us;
+uint32_t timer_ms;
+uint16_t timer_ms_frac;
 uint16_t timer_cur_top = SERVO_FRAME_US;
 
 /* The pin of the interval running now and of the one prepared (port index
@@ -53,6 +55,11 @@ void timer_isr_body(void)
     cur_port = next_port;
     cur_mask = next_mask;
     timer_us += ended;
+    timer_ms_frac += ended;
+    while (timer_ms_frac >= US_PER_MS) {
+        timer_ms_frac -= US_PER_MS;
+        timer_ms++;
+    }
     /* Prepare the interval after this one: the next attached slot, or the
      * rest of the frame. */
     p = next_phase;
@@ -132,9 +139,21 @@ uint32_t clock_micros(void)
 
 uint32_t clock_millis(void)
 {
-    /* From the microseconds: so the interrupt keeps one count, not two, and
-     * millis wraps with them, after 2^32 us (71.6 minutes). */
-    return clock_micros() / US_PER_MS;
+    uint32_t m;
+    uint16_t f;
+    uint16_t extra;
+    INTCON &= (uint8_t)~INTCON_GIE_MASK;
+    m = timer_ms;
+    f = timer_ms_frac;
+    f += timer_now(&extra);
+    INTCON |= INTCON_GIE_MASK;
+    /* At most the 999 left over, a whole 20 ms frame and its TMR1 count. */
+    f += extra;
+    while (f >= US_PER_MS) {
+        f -= US_PER_MS;
+        m++;
+    }
+    return m;
 }
 
 void servo_init(void)
@@ -216,12 +235,25 @@ uint8_t servo_write_deg(uint8_t pin, uint8_t deg)
 {
     uint8_t s = find(pin);
     uint16_t us;
+    uint16_t span;
+    uint16_t rest;
     if (pin == SERVO_NO_PIN || s == SERVO_SLOTS || deg > SERVO_MAX_DEG) {
         return TETHER_CODE_OUT_OF_RANGE;
     }
-    us = (uint16_t)(slot_min[s]
-        + (uint16_t)(((uint32_t)(slot_max[s] - slot_min[s]) * deg + SERVO_MAX_DEG / 2u)
-                     / SERVO_MAX_DEG));
+    /* min + round((max - min) * deg / 180), in 16 bits (a 32-bit multiply
+     * and divide are 500 words of libsdcc): with max - min = 180 q + r,
+     * that is min + q deg + (r deg + 90) / 180, and r deg + 90 < 2^16. */
+    span = (uint16_t)(slot_max[s] - slot_min[s]);
+    us = slot_min[s];
+    while (span >= SERVO_MAX_DEG) {
+        span -= SERVO_MAX_DEG;
+        us += deg;
+    }
+    rest = (uint16_t)((uint16_t)(uint8_t)span * deg + SERVO_MAX_DEG / 2u);
+    while (rest >= SERVO_MAX_DEG) {
+        rest -= SERVO_MAX_DEG;
+        us++;
+    }
     return servo_write_us(pin, us);
 }
 

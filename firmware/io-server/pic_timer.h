@@ -23,8 +23,9 @@
  * This way any digital pin takes a servo, with the width to the microsecond.
  *
  * Device time is the sum of the intervals that ended plus TMR1, so the
- * clock needs no timer of its own and never drifts from the frames; it
- * wraps after 2^32 us (71.6 minutes), and clock_millis with it.
+ * clock needs no timer of its own and never drifts from the frames;
+ * microseconds wrap after 2^32 us (71.6 minutes), milliseconds after 49
+ * days.
  */
 #ifndef IO_PIC_TIMER_H
 #define IO_PIC_TIMER_H
@@ -35,6 +36,10 @@
 
 /** Microseconds of the intervals that ended (the interrupt adds each). */
 extern uint32_t timer_us;
+/** Milliseconds of the intervals that ended. */
+extern uint32_t timer_ms;
+/** The microseconds past timer_ms (below 1000 after each interrupt). */
+extern uint16_t timer_ms_frac;
 /** Length of the interval running now (CCPR1). */
 extern uint16_t timer_cur_top;
 
