@@ -15,6 +15,7 @@
 #include "pic_pins.c"
 #include "pic_timer.c"
 #include "pic_encoder.c"
+#include "pic_wire.c"
 #include "robot.c"
 #include "io_core.c"
 #include "pic_main.c"

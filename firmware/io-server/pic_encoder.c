@@ -16,8 +16,10 @@
 #define ENC_NOT_RBPU 0x80u
 
 static const uint8_t enc_masks[ENCODER_MAX] = ROBOT_ENCODER_MASKS;
-volatile int32_t enc_counts[ENCODER_MAX];
-volatile int8_t enc_steps[ENCODER_MAX];
+enc_count_t enc_count0;
+enc_count_t enc_count1;
+volatile uint8_t enc_back0;
+volatile uint8_t enc_back1;
 /* The masks of the encoders in use, as plain bytes for the interrupt. */
 volatile uint8_t enc_mask0;
 volatile uint8_t enc_mask1;
@@ -27,10 +29,10 @@ volatile uint8_t enc_last;
 void encoder_init(uint8_t count)
 {
     uint8_t m;
-    enc_counts[0] = 0;
-    enc_counts[1] = 0;
-    enc_steps[0] = 1;
-    enc_steps[1] = 1;
+    enc_count0.v = 0;
+    enc_count1.v = 0;
+    enc_back0 = 0u;
+    enc_back1 = 0u;
     enc_mask0 = count >= 1u ? enc_masks[0] : 0u;
     enc_mask1 = count >= 2u ? enc_masks[1] : 0u;
     m = (uint8_t)(enc_mask0 | enc_mask1);
@@ -47,17 +49,21 @@ void encoder_init(uint8_t count)
 int32_t encoder_count(uint8_t i)
 {
     int32_t c = 0;
-    if (i < ENCODER_MAX) {
-        INTCON &= (uint8_t)~INTCON_GIE_MASK;
-        c = enc_counts[i];
-        INTCON |= INTCON_GIE_MASK;
+    INTCON &= (uint8_t)~INTCON_GIE_MASK;
+    if (i == 0u) {
+        c = enc_count0.v;
+    } else if (i == 1u) {
+        c = enc_count1.v;
     }
+    INTCON |= INTCON_GIE_MASK;
     return c;
 }
 
 void encoder_set_forward(uint8_t i, uint8_t forward)
 {
-    if (i < ENCODER_MAX) {
-        enc_steps[i] = forward ? (int8_t)1 : (int8_t)-1;
+    if (i == 0u) {
+        enc_back0 = (uint8_t)!forward;
+    } else if (i == 1u) {
+        enc_back1 = (uint8_t)!forward;
     }
 }

@@ -9,15 +9,32 @@
 
 #include "encoder.h"
 
-/** Counts since reset. */
-extern volatile int32_t enc_counts[ENCODER_MAX];
-/** +1 or -1: the sign the wheel's last action gave its edges. */
-extern volatile int8_t enc_steps[ENCODER_MAX];
+/** A count, also as its bytes (the interrupt counts byte by byte: sdcc's
+ *  pic14 code for a 32-bit increment of a volatile is ten times longer). */
+typedef union {
+    int32_t v;     /**< the count */
+    uint8_t b[4];  /**< its bytes, low first */
+} enc_count_t;
+
+/** Counts of encoders 0 and 1 since reset (by name: sdcc indexes arrays
+ *  of 32-bit values with a library multiply).  Written by the interrupt
+ *  only; read with interrupts off. */
+extern enc_count_t enc_count0;
+extern enc_count_t enc_count1;
+/** Non-zero while the wheel's last action runs it backwards. */
+extern volatile uint8_t enc_back0;
+extern volatile uint8_t enc_back1;
 /** PORTB masks of encoders 0 and 1 (0 when not in use). */
 extern volatile uint8_t enc_mask0;
 extern volatile uint8_t enc_mask1;
 /** PORTB as the interrupt saw it last. */
 extern volatile uint8_t enc_last;
+
+/** +1 / -1 on the bytes of an enc_count_t (carry / borrow by hand). */
+#define ENC_UP(c) \
+    if (++(c).b[0] == 0u && ++(c).b[1] == 0u && ++(c).b[2] == 0u) { ++(c).b[3]; }
+#define ENC_DOWN(c) \
+    if ((c).b[0]-- == 0u && (c).b[1]-- == 0u && (c).b[2]-- == 0u) { --(c).b[3]; }
 
 /** The PORTB change interrupt's part: reads PORTB (ending the mismatch),
  *  clears RBIF, counts each encoder pin that changed.  No calls. */
@@ -28,10 +45,18 @@ extern volatile uint8_t enc_last;
         INTCON &= (uint8_t)~INTCON_RBIF_MASK;                                 \
         enc_last = now_;                                                      \
         if (changed_ & enc_mask0) {                                           \
-            enc_counts[0] += enc_steps[0];                                    \
+            if (enc_back0) {                                                  \
+                ENC_DOWN(enc_count0)                                          \
+            } else {                                                          \
+                ENC_UP(enc_count0)                                            \
+            }                                                                 \
         }                                                                     \
         if (changed_ & enc_mask1) {                                           \
-            enc_counts[1] += enc_steps[1];                                    \
+            if (enc_back1) {                                                  \
+                ENC_DOWN(enc_count1)                                          \
+            } else {                                                          \
+                ENC_UP(enc_count1)                                            \
+            }                                                                 \
         }                                                                     \
     }
 

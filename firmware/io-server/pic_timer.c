@@ -11,80 +11,106 @@
 #define CCP1_SPECIAL_EVENT 0x0Bu
 #define SERVO_NO_PIN 0xFFu
 #define US_PER_MS 1000u
+/* Milliseconds of one frame (SERVO_FRAME_US). */
+#define FRAME_MS 20u
 /* Written first into CCPR1H while the two bytes change, so that no value in
  * between can match the few counts TMR1 has run since the reset. */
 #define CCPR1H_SAFE 0xFFu
+/* The interval after the slots: the rest of the frame. */
+#define PHASE_REST 2u
 
-/* The slots, as arrays rather than an array of structs: sdcc's pic14 code
- * indexes those with a multiply. */
+#if SERVO_SLOTS != 2
+#error "pic_timer.c is written for two servo slots (its interrupt names each)"
+#endif
+
+/* The two slots, each by name: sdcc's pic14 code indexes arrays of 16-bit
+ * values with a library multiply, and a constant index costs nothing. */
 static uint8_t slot_pin[SERVO_SLOTS]; /* SERVO_NO_PIN when the slot is free */
-static uint16_t slot_us[SERVO_SLOTS]; /* pulse */
-static uint16_t slot_min[SERVO_SLOTS];
-static uint16_t slot_max[SERVO_SLOTS];
+static uint8_t slot_port[SERVO_SLOTS];
+static uint8_t slot_mask[SERVO_SLOTS];
+static uint16_t slot0_us;
+static uint16_t slot1_us;
+static uint16_t slot0_min;
+static uint16_t slot0_max;
+static uint16_t slot1_min;
+static uint16_t slot1_max;
+/* The limits of the slot limits() looked up. */
+static uint16_t lim_min;
+static uint16_t lim_max;
 
 uint32_t timer_us;
 uint32_t timer_ms;
-uint16_t timer_ms_frac;
+uint16_t timer_frame_us;
 uint16_t timer_cur_top = SERVO_FRAME_US;
 
-/* The pin of the interval running now and of the one prepared (port index
- * and mask; mask 0 for the rest of the frame and free slots, so the clear
- * and the set always run).  Interrupt only, but for the first values. */
+/* The pin of the interval running now (port index and the mask that
+ * clears it) and of the one prepared (port, mask; 0 for the rest of the
+ * frame, so the clear and the set always run).  Interrupt only. */
 static uint8_t cur_port;
-static uint8_t cur_mask;
+static uint8_t cur_clear = 0xFFu;
 static uint8_t next_port;
 static uint8_t next_mask;
 static uint16_t next_top = SERVO_FRAME_US;
-/* The interval `next` times: a slot (0..3) or the rest of the frame. */
-static uint8_t next_phase = SERVO_SLOTS;
+/* The interval `next` times: slot 0, slot 1 or PHASE_REST. */
+static uint8_t next_phase = PHASE_REST;
+/* The interval running now is the rest of the frame. */
+static uint8_t cur_rest;
 /* Microseconds of the pulses prepared in this frame. */
 static uint16_t frame_used;
 
 void timer_isr_body(void)
 {
     uint8_t p;
-    uint16_t ended = timer_cur_top;
     PIR1 &= (uint8_t)~PIR1_CCP1IF_MASK;
-    p = (uint8_t)~cur_mask;
-    PINS_PORT_AND(cur_port, p);
+    PINS_PORT_AND(cur_port, cur_clear);
     PINS_PORT_OR(next_port, next_mask);
     CCPR1H = CCPR1H_SAFE;
     CCPR1L = (uint8_t)next_top;
     CCPR1H = (uint8_t)(next_top >> 8);
+    /* The interval that ended: a frame's whole 20 ms are counted at its
+     * end, the pulses before as they end. */
+    if (cur_rest) {
+        timer_us += SERVO_FRAME_US;
+        timer_ms += FRAME_MS;
+        timer_frame_us = 0u;
+    } else {
+        timer_frame_us += timer_cur_top;
+    }
     timer_cur_top = next_top;
     cur_port = next_port;
-    cur_mask = next_mask;
-    timer_us += ended;
-    timer_ms_frac += ended;
-    while (timer_ms_frac >= US_PER_MS) {
-        timer_ms_frac -= US_PER_MS;
-        timer_ms++;
-    }
+    cur_clear = (uint8_t)~next_mask;
+    p = next_phase;
+    cur_rest = (uint8_t)(p == PHASE_REST);
     /* Prepare the interval after this one: the next attached slot, or the
      * rest of the frame. */
-    p = next_phase;
-    for (;;) {
-        if (p >= SERVO_SLOTS) {
-            p = 0u;
-        } else {
-            p++;
+    if (p == PHASE_REST) {
+        p = 0u;
+        if (slot_pin[0] == SERVO_NO_PIN) {
+            p = 1u;
         }
-        if (p >= SERVO_SLOTS || slot_pin[p] != SERVO_NO_PIN) {
-            break;
-        }
+    } else {
+        p++;
     }
-    if (p < SERVO_SLOTS) {
-        next_port = PINS_PORT(slot_pin[p]);
-        next_mask = PINS_MASK(slot_pin[p]);
-        next_top = slot_us[p];
-        frame_used += slot_us[p];
+    if (p == 1u && slot_pin[1] == SERVO_NO_PIN) {
+        p = PHASE_REST;
+    }
+    next_phase = p;
+    if (p == 0u) {
+        next_port = slot_port[0];
+        next_mask = slot_mask[0];
+        next_top = slot0_us;
+        frame_used = slot0_us;
+    } else if (p == 1u) {
+        next_port = slot_port[1];
+        next_mask = slot_mask[1];
+        next_top = slot1_us;
+        frame_used += slot1_us;
     } else {
         next_port = 0u;
         next_mask = 0u;
         next_top = (uint16_t)(SERVO_FRAME_US - frame_used);
         frame_used = 0u;
     }
-    next_phase = p;
 }
 
 void clock_init(void)
@@ -99,56 +125,67 @@ void clock_init(void)
     T1CON = T1CON_TMR1ON_MASK;
 }
 
-/* TMR1 now, and whether a match is pending (CCP1IF set, the interrupt not
- * yet run): then TMR1 was read after the reset, and the interval that
- * ended is in *extra.  Interrupts off. */
-static uint16_t timer_now(uint16_t *extra)
+/* Microseconds since the frame began: the pulses that ended, TMR1, and the
+ * interval just ended if its match is pending (CCP1IF set, the interrupt
+ * not yet run: then TMR1 is read again, after the reset for sure).
+ * Interrupts off.  now_rest says a frame ended and is not yet counted. */
+static uint8_t now_rest;
+static uint16_t frame_now(void)
 {
+    uint16_t t;
     uint8_t hi = TMR1H;
     uint8_t lo = TMR1L;
+    uint16_t f = timer_frame_us;
+    now_rest = 0u;
     if (hi != TMR1H) {
         hi = TMR1H;
         lo = TMR1L;
     }
-    *extra = 0u;
     if (PIR1 & PIR1_CCP1IF_MASK) {
-        /* The match came before this test, maybe after the read: read again,
-         * after it for sure. */
         hi = TMR1H;
         lo = TMR1L;
         if (hi != TMR1H) {
             hi = TMR1H;
             lo = TMR1L;
         }
-        *extra = timer_cur_top;
+        if (cur_rest) {
+            /* A new frame began: counted from 0 by the caller's +20 ms. */
+            now_rest = 1u;
+            f = 0u;
+        } else {
+            f += timer_cur_top;
+        }
     }
-    return (uint16_t)(((uint16_t)hi << 8) | lo);
+    t = (uint16_t)(((uint16_t)hi << 8) | lo);
+    return (uint16_t)(f + t);
 }
 
 uint32_t clock_micros(void)
 {
     uint32_t t;
-    uint16_t extra;
-    uint16_t now;
+    uint16_t f;
     INTCON &= (uint8_t)~INTCON_GIE_MASK;
     t = timer_us;
-    now = timer_now(&extra);
+    f = frame_now();
     INTCON |= INTCON_GIE_MASK;
-    return t + extra + now;
+    if (now_rest) {
+        t += SERVO_FRAME_US;
+    }
+    return t + f;
 }
 
 uint32_t clock_millis(void)
 {
     uint32_t m;
     uint16_t f;
-    uint16_t extra;
     INTCON &= (uint8_t)~INTCON_GIE_MASK;
     m = timer_ms;
-    f = timer_ms_frac;
-    f += timer_now(&extra);
+    f = frame_now();
     INTCON |= INTCON_GIE_MASK;
-    /* At most the 999 left over, a whole 20 ms frame and its TMR1 count. */
-    f += extra;
+    if (now_rest) {
+        m += FRAME_MS;
+    }
+    /* f is below a frame (20,000 us) plus a few counts. */
     while (f >= US_PER_MS) {
         f -= US_PER_MS;
         m++;
@@ -158,21 +195,42 @@ uint32_t clock_millis(void)
 
 void servo_init(void)
 {
-    uint8_t i;
-    for (i = 0; i < SERVO_SLOTS; i++) {
-        slot_pin[i] = SERVO_NO_PIN;
-    }
+    slot_pin[0] = SERVO_NO_PIN;
+    slot_pin[1] = SERVO_NO_PIN;
 }
 
 static uint8_t find(uint8_t pin)
 {
-    uint8_t i;
-    for (i = 0; i < SERVO_SLOTS; i++) {
-        if (slot_pin[i] == pin) {
-            return i;
-        }
+    if (slot_pin[0] == pin) {
+        return 0u;
+    }
+    if (slot_pin[1] == pin) {
+        return 1u;
     }
     return SERVO_SLOTS;
+}
+
+/* The limits of slot s into lim_min / lim_max. */
+static void limits(uint8_t s)
+{
+    if (s == 0u) {
+        lim_min = slot0_min;
+        lim_max = slot0_max;
+    } else {
+        lim_min = slot1_min;
+        lim_max = slot1_max;
+    }
+}
+
+static void slot_set(uint8_t s, uint16_t us)
+{
+    INTCON &= (uint8_t)~INTCON_GIE_MASK;
+    if (s == 0u) {
+        slot0_us = us;
+    } else {
+        slot1_us = us;
+    }
+    INTCON |= INTCON_GIE_MASK;
 }
 
 uint8_t servo_attach(uint8_t pin, uint16_t min_us, uint16_t max_us)
@@ -191,12 +249,17 @@ uint8_t servo_attach(uint8_t pin, uint16_t min_us, uint16_t max_us)
     }
     pins_set_level(pin, 0u);
     pins_make_output(pin);
-    INTCON &= (uint8_t)~INTCON_GIE_MASK;
-    slot_min[s] = min_us;
-    slot_max[s] = max_us;
-    slot_us[s] = (uint16_t)(min_us + (max_us - min_us) / 2u);
+    slot_port[s] = PINS_PORT(pin);
+    slot_mask[s] = PINS_MASK(pin);
+    if (s == 0u) {
+        slot0_min = min_us;
+        slot0_max = max_us;
+    } else {
+        slot1_min = min_us;
+        slot1_max = max_us;
+    }
+    slot_set(s, (uint16_t)(min_us + (max_us - min_us) / 2u));
     slot_pin[s] = pin;
-    INTCON |= INTCON_GIE_MASK;
     return TETHER_CODE_NONE;
 }
 
@@ -211,8 +274,8 @@ void servo_detach(uint8_t pin)
         if (next_phase == s) {
             next_mask = 0u;
         }
-        if (cur_port == PINS_PORT(pin) && cur_mask == PINS_MASK(pin)) {
-            cur_mask = 0u;
+        if (cur_port == PINS_PORT(pin) && cur_clear == (uint8_t)~PINS_MASK(pin)) {
+            cur_clear = 0xFFu;
         }
         pins_set_level(pin, 0u);
         INTCON |= INTCON_GIE_MASK;
@@ -222,12 +285,14 @@ void servo_detach(uint8_t pin)
 uint8_t servo_write_us(uint8_t pin, uint16_t us)
 {
     uint8_t s = find(pin);
-    if (pin == SERVO_NO_PIN || s == SERVO_SLOTS || us < slot_min[s] || us > slot_max[s]) {
+    if (pin == SERVO_NO_PIN || s == SERVO_SLOTS) {
         return TETHER_CODE_OUT_OF_RANGE;
     }
-    INTCON &= (uint8_t)~INTCON_GIE_MASK;
-    slot_us[s] = us;
-    INTCON |= INTCON_GIE_MASK;
+    limits(s);
+    if (us < lim_min || us > lim_max) {
+        return TETHER_CODE_OUT_OF_RANGE;
+    }
+    slot_set(s, us);
     return TETHER_CODE_NONE;
 }
 
@@ -237,19 +302,24 @@ uint8_t servo_write_deg(uint8_t pin, uint8_t deg)
     uint16_t us;
     uint16_t span;
     uint16_t rest;
+    uint8_t k;
     if (pin == SERVO_NO_PIN || s == SERVO_SLOTS || deg > SERVO_MAX_DEG) {
         return TETHER_CODE_OUT_OF_RANGE;
     }
-    /* min + round((max - min) * deg / 180), in 16 bits (a 32-bit multiply
-     * and divide are 500 words of libsdcc): with max - min = 180 q + r,
-     * that is min + q deg + (r deg + 90) / 180, and r deg + 90 < 2^16. */
-    span = (uint16_t)(slot_max[s] - slot_min[s]);
-    us = slot_min[s];
+    limits(s);
+    /* min + round((max - min) * deg / 180), in 16 bits with no multiply or
+     * divide (libsdcc's cost 500 words): with max - min = 180 q + r, that is
+     * min + q deg + (r deg + 90) / 180, and r deg + 90 < 2^16. */
+    span = (uint16_t)(lim_max - lim_min);
+    us = lim_min;
     while (span >= SERVO_MAX_DEG) {
         span -= SERVO_MAX_DEG;
         us += deg;
     }
-    rest = (uint16_t)((uint16_t)(uint8_t)span * deg + SERVO_MAX_DEG / 2u);
+    rest = SERVO_MAX_DEG / 2u;
+    for (k = 0; k < deg; k++) {
+        rest += span;
+    }
     while (rest >= SERVO_MAX_DEG) {
         rest -= SERVO_MAX_DEG;
         us++;
@@ -263,7 +333,7 @@ uint16_t servo_read_us(uint8_t pin)
     uint16_t t = 0;
     if (pin != SERVO_NO_PIN && s != SERVO_SLOTS) {
         INTCON &= (uint8_t)~INTCON_GIE_MASK;
-        t = slot_us[s];
+        t = (s == 0u) ? slot0_us : slot1_us;
         INTCON |= INTCON_GIE_MASK;
     }
     return t;

@@ -34,12 +34,12 @@
 
 #include "pic16f877.h"
 
-/** Microseconds of the intervals that ended (the interrupt adds each). */
+/** Microseconds of the frames that ended (20,000 each). */
 extern uint32_t timer_us;
-/** Milliseconds of the intervals that ended. */
+/** Milliseconds of the frames that ended (20 each). */
 extern uint32_t timer_ms;
-/** The microseconds past timer_ms (below 1000 after each interrupt). */
-extern uint16_t timer_ms_frac;
+/** Microseconds of the pulses that ended in the frame running now. */
+extern uint16_t timer_frame_us;
 /** Length of the interval running now (CCPR1). */
 extern uint16_t timer_cur_top;
 

@@ -24,15 +24,12 @@ void uart_init(void)
     INTCON |= INTCON_PEIE_MASK;
 }
 
-uint8_t uart_get(uint8_t *b)
+uint8_t uart_pop(void)
 {
     uint8_t tail = uart_tail;
-    if (tail == uart_head) {
-        return 0u;
-    }
-    *b = uart_ring[tail];
+    uint8_t b = uart_ring[tail];
     uart_tail = (uint8_t)((tail + 1u) & UART_RING_MASK);
-    return 1u;
+    return b;
 }
 
 void hal_tx(uint8_t b)

@@ -25,8 +25,11 @@ extern volatile uint8_t uart_tail;
 /** Sets the USART up and enables its receive interrupt (PEIE too). */
 void uart_init(void);
 
-/** Takes the oldest received byte into *b: 1 if there was one, else 0. */
-uint8_t uart_get(uint8_t *b);
+/** 1 if a received byte waits in the ring. */
+#define uart_ready() (uart_tail != uart_head)
+
+/** Takes the oldest received byte (call only when uart_ready()). */
+uint8_t uart_pop(void);
 
 /** Sends one byte, waiting for room in TXREG. */
 void hal_tx(uint8_t b);
@@ -42,10 +45,10 @@ void hal_tx(uint8_t b);
             uint8_t b_ = RCREG;                                               \
             uint8_t next_ = (uint8_t)((uart_head + 1u) & UART_RING_MASK);      \
             if (st_ & RCSTA_FERR_MASK) {                                      \
-                counters[COUNTER_UART_FRAME_ERROR]++;                         \
+                PIC_COUNT(COUNTER_UART_FRAME_ERROR)                       \
             }                                                                 \
             if (next_ == uart_tail) {                                         \
-                counters[COUNTER_RX_RING_FULL]++;                             \
+                PIC_COUNT(COUNTER_RX_RING_FULL)                            \
             } else {                                                          \
                 uart_ring[uart_head] = b_;                                    \
                 uart_head = next_;                                            \
@@ -54,7 +57,7 @@ void hal_tx(uint8_t b);
         if (RCSTA & RCSTA_OERR_MASK) {                                        \
             RCSTA &= (uint8_t)~RCSTA_CREN_MASK;                               \
             RCSTA |= RCSTA_CREN_MASK;                                         \
-            counters[COUNTER_UART_OVERRUN]++;                                 \
+            PIC_COUNT(COUNTER_UART_OVERRUN)                                \
         }                                                                     \
     }
 
