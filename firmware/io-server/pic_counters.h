@@ -1,8 +1,7 @@
 /*
  * pic_counters.h - counters.h's counters on the PIC16F877 as bytes, so the
- * interrupt increments one with a carry by hand (PIC_COUNT), which sdcc's
- * pic14 code does in a few instructions where a volatile uint16_t takes
- * twenty.
+ * interrupt increments one in four instructions (pic_asm.h) where sdcc's
+ * pic14 code for a volatile uint16_t takes twenty.
  */
 #ifndef IO_PIC_COUNTERS_H
 #define IO_PIC_COUNTERS_H
@@ -10,6 +9,7 @@
 #include <stdint.h>
 
 #include "counters.h"
+#include "pic_asm.h"
 
 /** The counters, low byte first. */
 typedef union {
@@ -20,8 +20,13 @@ typedef union {
 /** The counters (counter_inc / counter_get, and the interrupt). */
 extern pic_counters_t pic_counters;
 
-/** Adds one to counter `i` (a constant) from the interrupt. */
-#define PIC_COUNT(i) \
-    if (++pic_counters.b[2u * (i)] == 0u) { ++pic_counters.b[2u * (i) + 1u]; }
+/* The interrupt's counters, by byte offset (literals for the assembler). */
+#if COUNTER_RX_RING_FULL != 7u || COUNTER_UART_OVERRUN != 8u || COUNTER_UART_FRAME_ERROR != 9u
+#error "counters.h renumbered: update the byte offsets below"
+#endif
+/** +1 on the counters the receive interrupt keeps. */
+#define PIC_COUNT_RING_FULL() PIC_ASM_INC16("pic_counters", "14", "15")
+#define PIC_COUNT_OVERRUN() PIC_ASM_INC16("pic_counters", "16", "17")
+#define PIC_COUNT_FRAME_ERROR() PIC_ASM_INC16("pic_counters", "18", "19")
 
 #endif /* IO_PIC_COUNTERS_H */

@@ -8,9 +8,10 @@
 #include <stdint.h>
 
 #include "encoder.h"
+#include "pic_asm.h"
 
-/** A count, also as its bytes (the interrupt counts byte by byte: sdcc's
- *  pic14 code for a 32-bit increment of a volatile is ten times longer). */
+/** A count, also as its bytes (the interrupt counts them in assembler,
+ *  pic_asm.h). */
 typedef union {
     int32_t v;     /**< the count */
     uint8_t b[4];  /**< its bytes, low first */
@@ -30,12 +31,6 @@ extern volatile uint8_t enc_mask1;
 /** PORTB as the interrupt saw it last. */
 extern volatile uint8_t enc_last;
 
-/** +1 / -1 on the bytes of an enc_count_t (carry / borrow by hand). */
-#define ENC_UP(c) \
-    if (++(c).b[0] == 0u && ++(c).b[1] == 0u && ++(c).b[2] == 0u) { ++(c).b[3]; }
-#define ENC_DOWN(c) \
-    if ((c).b[0]-- == 0u && (c).b[1]-- == 0u && (c).b[2]-- == 0u) { --(c).b[3]; }
-
 /** The PORTB change interrupt's part: reads PORTB (ending the mismatch),
  *  clears RBIF, counts each encoder pin that changed.  No calls. */
 #define PIC_ENCODER_ISR()                                                     \
@@ -46,16 +41,16 @@ extern volatile uint8_t enc_last;
         enc_last = now_;                                                      \
         if (changed_ & enc_mask0) {                                           \
             if (enc_back0) {                                                  \
-                ENC_DOWN(enc_count0)                                          \
+                PIC_ASM_DEC32("enc_count0");                                       \
             } else {                                                          \
-                ENC_UP(enc_count0)                                            \
+                PIC_ASM_INC32("enc_count0");                                       \
             }                                                                 \
         }                                                                     \
         if (changed_ & enc_mask1) {                                           \
             if (enc_back1) {                                                  \
-                ENC_DOWN(enc_count1)                                          \
+                PIC_ASM_DEC32("enc_count1");                                       \
             } else {                                                          \
-                ENC_UP(enc_count1)                                            \
+                PIC_ASM_INC32("enc_count1");                                       \
             }                                                                 \
         }                                                                     \
     }

@@ -45,10 +45,10 @@ void hal_tx(uint8_t b);
             uint8_t b_ = RCREG;                                               \
             uint8_t next_ = (uint8_t)((uart_head + 1u) & UART_RING_MASK);      \
             if (st_ & RCSTA_FERR_MASK) {                                      \
-                PIC_COUNT(COUNTER_UART_FRAME_ERROR)                       \
+                PIC_COUNT_FRAME_ERROR();                                 \
             }                                                                 \
             if (next_ == uart_tail) {                                         \
-                PIC_COUNT(COUNTER_RX_RING_FULL)                            \
+                PIC_COUNT_RING_FULL();                                    \
             } else {                                                          \
                 uart_ring[uart_head] = b_;                                    \
                 uart_head = next_;                                            \
@@ -57,7 +57,7 @@ void hal_tx(uint8_t b);
         if (RCSTA & RCSTA_OERR_MASK) {                                        \
             RCSTA &= (uint8_t)~RCSTA_CREN_MASK;                               \
             RCSTA |= RCSTA_CREN_MASK;                                         \
-            PIC_COUNT(COUNTER_UART_OVERRUN)                                \
+            PIC_COUNT_OVERRUN();                                          \
         }                                                                     \
     }
 
