@@ -39,12 +39,13 @@ CFLAGS  = -std=c99 -Wall -Wextra -Werror -pedantic -mmcu=atmega328p \
           -I. -I$(LIB)
 LDFLAGS = -mmcu=atmega328p -Wl,--gc-sections
 
-.PHONY: all images check size clean
+.PHONY: all images check check-avr check-pic pic size clean
 
 all: $(ABS_IMAGES)/io-server-$(ROBOT).elf
 
 images:
 	for r in $(ROBOTS); do $(MAKE) --no-print-directory ROBOT=$$r all || exit 1; done
+	$(MAKE) --no-print-directory pic
 
 # One object per source, in $(BUILD)/<robot>/obj, named after the source's
 # file name; then the link inside that folder.
@@ -61,9 +62,11 @@ $(ABS_IMAGES)/io-server-$(ROBOT).elf: $(SRC) $(LIB_SRC) $(HDR) Makefile
 	$(AVR_OBJCOPY) -O ihex -R .eeprom $(ABS_IMAGES)/io-server-$(ROBOT).elf $(ABS_IMAGES)/io-server-$(ROBOT).hex
 	$(AVR_SIZE) $(ABS_IMAGES)/io-server-$(ROBOT).elf
 
-check:
+check: check-avr check-pic
+
+check-avr:
 	@tmp=$$(mktemp -d); \
-	$(MAKE) -s --no-print-directory images IMAGES=$$tmp/images BUILD=$$tmp/build >/dev/null || { rm -rf $$tmp; exit 1; }; \
+	for r in $(ROBOTS); do $(MAKE) -s --no-print-directory ROBOT=$$r all IMAGES=$$tmp/images BUILD=$$tmp/build >/dev/null || { rm -rf $$tmp; exit 1; }; done; \
 	s=0; for r in $(ROBOTS); do for e in elf hex map; do \
 	  f=io-server-$$r.$$e; \
 	  if cmp -s $$tmp/images/$$f $(IMAGES)/$$f; then echo "same: $$f"; \
@@ -72,20 +75,46 @@ check:
 
 size:
 	$(AVR_SIZE) $(foreach r,$(ROBOTS),$(IMAGES)/io-server-$(r).elf)
+	grep -E "Program Memory|Data Memory|program memory|data memory" $(PIC_IMAGES)/io-server-alice.map || true
 
 clean:
 	rm -rf $(ABS_BUILD)
 
-# ---- PIC16F877 (work in progress: does not fit yet, see README.md "PIC16F877") ----
-#   make pic-fit   compile the one-module PIC build (io_pic16f877.c, sdcc pic14 from
-#                  tools/build-sdcc-pic14.sh), try to link it for the chip, and link it against an
-#                  enlarged linker script (one more data bank, one more code page) to say what it needs.
+# ---- PIC16F877 (README.md "PIC16F877") ----
+#   make pic        ../images/pic16f877/io-server-alice.{hex,cod,map}: the one-module build
+#                   (io_pic16f877.c) with the cached sdcc pic14 (tools/build-sdcc-pic14.sh) and gputils
+#   make check-pic  rebuild it into a temporary folder, fail if a byte of the hex differs (the map
+#                   and the .cod name the sdcc cache's and the build folder's paths)
+#   make pic-fit    what it needs, also linked against an enlarged linker script (one more data
+#                   bank, one more code page), for when a change makes it outgrow the chip
 TETHER_SDCC_PIC14_DIR ?= $(HOME)/.cache/tether/sdcc-pic14
 PIC_SDCC   = $(TETHER_SDCC_PIC14_DIR)/bin/sdcc
 PIC_P14LIB = $(TETHER_SDCC_PIC14_DIR)/share/sdcc/lib/pic14
 PIC_LKR    = /usr/share/gputils/lkr/16f877_g.lkr
 PIC_FLAGS  = -mpic14 -p16f877 --std-c99 --no-warn-non-free -I. -I$(LIB) -I../compact-q -I../pic14 \
              -DROBOT_HEADER='"robots/alice_pic16f877.h"'
+PIC_IMAGES ?= ../images/pic16f877
+ABS_PIC_IMAGES = $(abspath $(PIC_IMAGES))
+PIC_SRC = io_pic16f877.c io_core.c robot.c $(wildcard pic_*.c) ../compact-q/cq_wire.c
+
+# sdcc compiles into the build folder (gpasm -c deletes a .hex / .cod beside the object it writes);
+# the link runs there, then the image is copied.
+pic: $(PIC_SRC) $(HDR) ../compact-q/cq_wire.h ../compact-q/hal.h ../pic14/pic16f877.h Makefile
+	mkdir -p $(ABS_BUILD)/pic $(ABS_PIC_IMAGES)
+	$(PIC_SDCC) $(PIC_FLAGS) -c io_pic16f877.c -o $(ABS_BUILD)/pic/io_pic16f877.o
+	cd $(ABS_BUILD)/pic && gplink -q -m -s $(PIC_LKR) -o io-server-alice.hex io_pic16f877.o \
+	  $(PIC_P14LIB)/libsdcc.lib $(PIC_P14LIB)/pic16f877.lib
+	cp $(ABS_BUILD)/pic/io-server-alice.hex $(ABS_BUILD)/pic/io-server-alice.cod \
+	  $(ABS_BUILD)/pic/io-server-alice.map $(ABS_PIC_IMAGES)/
+
+check-pic:
+	@t=$$(mktemp -d); \
+	$(MAKE) -s --no-print-directory pic PIC_IMAGES=$$t/images BUILD=$$t/build >/dev/null || { rm -rf $$t; exit 1; }; \
+	f=io-server-alice.hex; \
+	if cmp -s $$t/images/$$f $(PIC_IMAGES)/$$f; then echo "same: pic16f877/$$f"; s=0; \
+	else echo "DIFFERS from its sources: $(PIC_IMAGES)/$$f (run make -C firmware/io-server pic)"; s=1; fi; \
+	rm -rf $$t; exit $$s
+
 PIC_BIG_BANKS = DATABANK NAME=gpr3 START=0x190 END=0x1EF\nDATABANK NAME=gprx START=0x220 END=0x26F
 PIC_BIG_PAGES = CODEPAGE NAME=page3 START=0x1800 END=0x1FFF\nCODEPAGE NAME=pagex START=0x2800 END=0x2FFF
 

@@ -81,6 +81,7 @@ static void counters_reply(uint16_t first)
 static uint8_t dispatch(void)
 {
     uint8_t code = TETHER_CODE_NONE;
+    uint8_t bit;
     io_rep.kind = TETHER_ACK;
     switch (io_req.kind) {
     case TETHER_PING:
@@ -111,24 +112,28 @@ static uint8_t dispatch(void)
         io_rep.u.analog_value.value = pins_adc(io_req.u.analog_read.pin);
         break;
     case TETHER_REPORT_ANALOG:
-        if (io_req.u.report_analog.pin >= PINS_ADC_CHANNELS) {
-            return TETHER_CODE_OUT_OF_RANGE;
-        }
-        if (io_req.u.report_analog.on) {
-            analog_reports |= (uint8_t)(1u << io_req.u.report_analog.pin);
-        } else {
-            analog_reports &= (uint8_t)~(1u << io_req.u.report_analog.pin);
-        }
-        break;
     case TETHER_REPORT_DIGITAL:
+        /* The same type at the same place in the union for both. */
+        bit = (uint8_t)(1u << (io_req.u.report_analog.pin & 7u));
+        if (io_req.kind == TETHER_REPORT_ANALOG) {
+            if (io_req.u.report_analog.pin >= PINS_ADC_CHANNELS) {
+                return TETHER_CODE_OUT_OF_RANGE;
+            }
+            if (io_req.u.report_analog.on) {
+                analog_reports |= bit;
+            } else {
+                analog_reports &= (uint8_t)~bit;
+            }
+            break;
+        }
         if (io_req.u.report_digital.pin >= IO_PORTS) {
             return TETHER_CODE_OUT_OF_RANGE;
         }
         if (io_req.u.report_digital.on) {
-            digital_reports |= (uint8_t)(1u << io_req.u.report_digital.pin);
-            port_fresh |= (uint8_t)(1u << io_req.u.report_digital.pin);
+            digital_reports |= bit;
+            port_fresh |= bit;
         } else {
-            digital_reports &= (uint8_t)~(1u << io_req.u.report_digital.pin);
+            digital_reports &= (uint8_t)~bit;
         }
         break;
     case TETHER_SAMPLING_INTERVAL:
@@ -193,6 +198,7 @@ void io_answer(void)
 void io_reports_poll(void)
 {
     uint8_t i;
+    uint8_t bit;
     uint32_t now;
     if (analog_reports == 0u && digital_reports == 0u) {
         return;
@@ -202,8 +208,8 @@ void io_reports_poll(void)
         return;
     }
     last_report_ms = now;
-    for (i = 0; i < PINS_ADC_CHANNELS; i++) {
-        if (analog_reports & (1u << i)) {
+    for (i = 0, bit = 1u; i < PINS_ADC_CHANNELS; i++, bit = (uint8_t)(bit << 1)) {
+        if (analog_reports & bit) {
             io_rep.seq = report_seq++;
             io_rep.kind = TETHER_ANALOG_VALUE;
             io_rep.u.analog_value.pin = i;
@@ -211,12 +217,12 @@ void io_reports_poll(void)
             io_send();
         }
     }
-    for (i = 0; i < IO_PORTS; i++) {
-        if (digital_reports & (1u << i)) {
+    for (i = 0, bit = 1u; i < IO_PORTS; i++, bit = (uint8_t)(bit << 1)) {
+        if (digital_reports & bit) {
             uint8_t levels = pins_port_levels(i);
-            if (levels != port_last[i] || (port_fresh & (1u << i))) {
+            if (levels != port_last[i] || (port_fresh & bit)) {
                 port_last[i] = levels;
-                port_fresh &= (uint8_t)~(1u << i);
+                port_fresh &= (uint8_t)~bit;
                 io_rep.seq = report_seq++;
                 io_rep.kind = TETHER_DIGITAL_PORT_VALUE;
                 io_rep.u.digital_port_value.port = i;

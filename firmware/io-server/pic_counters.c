@@ -10,22 +10,23 @@
 
 pic_counters_t pic_counters;
 
-/* Points FSR / IRP at the low byte of counters[i]. */
-static void point(uint8_t i)
-{
-    if ((uint16_t)&pic_counters >= 0x100u) {
-        STATUS |= STATUS_IRP_MASK;
-    } else {
-        STATUS &= (uint8_t)~STATUS_IRP_MASK;
-    }
-    FSR = (uint8_t)((uint8_t)(uint16_t)&pic_counters + i + i);
-}
+/* Points FSR / IRP at the low byte of counter i (a macro: sdcc 4.2.0 may
+ * move an INDF access across a call). */
+#define POINT(i)                                                        \
+    do {                                                                \
+        if ((uint16_t)&pic_counters >= 0x100u) {                        \
+            STATUS |= STATUS_IRP_MASK;                                  \
+        } else {                                                        \
+            STATUS &= (uint8_t)~STATUS_IRP_MASK;                        \
+        }                                                               \
+        FSR = (uint8_t)((uint8_t)(uint16_t)&pic_counters + (i) + (i));  \
+    } while (0)
 
 void counter_inc(uint8_t i)
 {
     if (i < COUNTER_COUNT) {
         INTCON &= (uint8_t)~INTCON_GIE_MASK;
-        point(i);
+        POINT(i);
         INDF++;
         if (INDF == 0u) {
             FSR++;
@@ -41,7 +42,7 @@ uint16_t counter_get(uint8_t i)
     uint8_t hi = 0u;
     if (i < COUNTER_COUNT) {
         INTCON &= (uint8_t)~INTCON_GIE_MASK;
-        point(i);
+        POINT(i);
         lo = INDF;
         FSR++;
         hi = INDF;

@@ -40,29 +40,9 @@ static uint8_t frame_open;
 /* The decoder drops bytes up to the next 0x00 (cq_buf is free). */
 static uint8_t discarding;
 
-void isr(void) __interrupt 0
-{
-    PIC_UART_ISR()
-    PIC_ENCODER_ISR()
-    if (PIR1 & PIR1_CCP1IF_MASK) {
-        timer_isr_body();
-    }
-}
-
-/** Handles the frame the decoder reported good (the cycle measurements
- *  start here). */
-void io_handle_frame(void)
-{
-    uint8_t code = wire_decode_req();
-    if (code != TETHER_CODE_NONE) {
-        /* The CRC was good, so the seq (first byte) is the sender's. */
-        io_send_error(cq_rx_len > 0u ? cq_buf[0] : 0u, code);
-        return;
-    }
-    io_answer();
-}
-
-/** One received byte through the decoder, and what its result asks for. */
+/** One received byte through the decoder, and what its result asks for
+ *  (a good frame's reply included: the cycle measurements of a request
+ *  start at its entry). */
 void io_rx(uint8_t b)
 {
     uint8_t r = cq_rx_byte(b);
@@ -78,7 +58,15 @@ void io_rx(uint8_t b)
     discarding = 0u;
     switch (r) {
     case CQ_RX_FRAME:
-        io_handle_frame();
+        /* Here, not in a function of its own: the hardware stack has 8
+         * levels, and the deepest reply path needs 7 of them below main. */
+        r = wire_decode_req();
+        if (r != TETHER_CODE_NONE) {
+            /* The CRC was good, so the seq (first byte) is the sender's. */
+            io_send_error(cq_rx_len > 0u ? cq_buf[0] : 0u, r);
+        } else {
+            io_answer();
+        }
         break;
     case CQ_RX_EMPTY:
         counter_inc(COUNTER_EMPTY_FRAME);

@@ -2,6 +2,10 @@
  * pic_timer.h for the scheme). */
 #include "pic_timer.h"
 
+#include "pic_counters.h"
+#include "pic_encoder.h"
+#include "pic_uart.h"
+
 #include "clock.h"
 #include "pins.h"
 #include "servo.h"
@@ -58,59 +62,61 @@ static uint8_t cur_rest;
 /* Microseconds of the pulses prepared in this frame. */
 static uint16_t frame_used;
 
-void timer_isr_body(void)
-{
-    uint8_t p;
-    PIR1 &= (uint8_t)~PIR1_CCP1IF_MASK;
-    PINS_PORT_AND(cur_port, cur_clear);
-    PINS_PORT_OR(next_port, next_mask);
-    CCPR1H = CCPR1H_SAFE;
-    CCPR1L = (uint8_t)next_top;
-    CCPR1H = (uint8_t)(next_top >> 8);
-    /* The interval that ended: a frame's whole 20 ms are counted at its
-     * end, the pulses before as they end. */
-    if (cur_rest) {
-        timer_us += SERVO_FRAME_US;
-        timer_ms += FRAME_MS;
-        timer_frame_us = 0u;
-    } else {
-        timer_frame_us += timer_cur_top;
-    }
-    timer_cur_top = next_top;
-    cur_port = next_port;
-    cur_clear = (uint8_t)~next_mask;
-    p = next_phase;
-    cur_rest = (uint8_t)(p == PHASE_REST);
-    /* Prepare the interval after this one: the next attached slot, or the
-     * rest of the frame. */
-    if (p == PHASE_REST) {
-        p = 0u;
-        if (slot_pin[0] == SERVO_NO_PIN) {
-            p = 1u;
-        }
-    } else {
-        p++;
-    }
-    if (p == 1u && slot_pin[1] == SERVO_NO_PIN) {
-        p = PHASE_REST;
-    }
-    next_phase = p;
-    if (p == 0u) {
-        next_port = slot_port[0];
-        next_mask = slot_mask[0];
-        next_top = slot0_us;
-        frame_used = slot0_us;
-    } else if (p == 1u) {
-        next_port = slot_port[1];
-        next_mask = slot_mask[1];
-        next_top = slot1_us;
-        frame_used += slot1_us;
-    } else {
-        next_port = 0u;
-        next_mask = 0u;
-        next_top = (uint16_t)(SERVO_FRAME_US - frame_used);
-        frame_used = 0u;
-    }
+/* The CCP1 match: clock bookkeeping, pins, the next interval (inline in the
+ * interrupt routine below, so that it costs no stack level). */
+#define TIMER_ISR_BODY()                                                      \
+{                                                                             \
+    uint8_t p;                                                                \
+    PIR1 &= (uint8_t)~PIR1_CCP1IF_MASK;                                       \
+    PINS_PORT_AND(cur_port, cur_clear);                                       \
+    PINS_PORT_OR(next_port, next_mask);                                       \
+    CCPR1H = CCPR1H_SAFE;                                                     \
+    CCPR1L = (uint8_t)next_top;                                               \
+    CCPR1H = (uint8_t)(next_top >> 8);                                        \
+    /* The interval that ended: a frame's whole 20 ms are counted at its      \
+     * end, the pulses before as they end. */                                 \
+    if (cur_rest) {                                                           \
+        timer_us += SERVO_FRAME_US;                                           \
+        timer_ms += FRAME_MS;                                                 \
+        timer_frame_us = 0u;                                                  \
+    } else {                                                                  \
+        timer_frame_us += timer_cur_top;                                      \
+    }                                                                         \
+    timer_cur_top = next_top;                                                 \
+    cur_port = next_port;                                                     \
+    cur_clear = (uint8_t)~next_mask;                                          \
+    p = next_phase;                                                           \
+    cur_rest = (uint8_t)(p == PHASE_REST);                                    \
+    /* Prepare the interval after this one: the next attached slot, or the    \
+     * rest of the frame. */                                                  \
+    if (p == PHASE_REST) {                                                    \
+        p = 0u;                                                               \
+        if (slot_pin[0] == SERVO_NO_PIN) {                                    \
+            p = 1u;                                                           \
+        }                                                                     \
+    } else {                                                                  \
+        p++;                                                                  \
+    }                                                                         \
+    if (p == 1u && slot_pin[1] == SERVO_NO_PIN) {                             \
+        p = PHASE_REST;                                                       \
+    }                                                                         \
+    next_phase = p;                                                           \
+    if (p == 0u) {                                                            \
+        next_port = slot_port[0];                                             \
+        next_mask = slot_mask[0];                                             \
+        next_top = slot0_us;                                                  \
+        frame_used = slot0_us;                                                \
+    } else if (p == 1u) {                                                     \
+        next_port = slot_port[1];                                             \
+        next_mask = slot_mask[1];                                             \
+        next_top = slot1_us;                                                  \
+        frame_used += slot1_us;                                               \
+    } else {                                                                  \
+        next_port = 0u;                                                       \
+        next_mask = 0u;                                                       \
+        next_top = (uint16_t)(SERVO_FRAME_US - frame_used);                   \
+        frame_used = 0u;                                                      \
+    }                                                                         \
 }
 
 void clock_init(void)
@@ -337,4 +343,15 @@ uint16_t servo_read_us(uint8_t pin)
         INTCON |= INTCON_GIE_MASK;
     }
     return t;
+}
+
+/* The one interrupt routine: the USART's bytes, the encoders, the timer.
+ * No calls, so it takes one of the 8 stack levels and no more. */
+void isr(void) __interrupt 0
+{
+    PIC_UART_ISR()
+    PIC_ENCODER_ISR()
+    if (PIR1 & PIR1_CCP1IF_MASK) {
+        TIMER_ISR_BODY()
+    }
 }

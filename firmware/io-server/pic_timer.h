@@ -1,8 +1,8 @@
 /*
  * pic_timer.h - TMR1 and CCP1 on the PIC16F877: the one timer behind both
  * clock.h (device time) and servo.h (servo pulses), the state the interrupt
- * shares with them, and that interrupt's part (PIC_TIMER_ISR, expanded in
- * the one interrupt routine of pic_main.c).
+ * shares with them, and the one interrupt routine of the program (which
+ * also takes the USART's bytes and the encoders' edges).
  *
  * TMR1 counts instruction cycles (1 us at 4 MHz, prescaler 1:1) and CCP1 in
  * compare mode with the special event trigger (CCP1CON 1011) resets it at
@@ -43,8 +43,7 @@ extern uint16_t timer_frame_us;
 /** Length of the interval running now (CCPR1). */
 extern uint16_t timer_cur_top;
 
-/** The interval that just ended: clock bookkeeping, pins, the next
- *  interval (pic_timer.c).  Called from the interrupt only. */
-void timer_isr_body(void);
+/** The interrupt routine (the USART, the encoders and this timer). */
+void isr(void) __interrupt 0;
 
 #endif /* IO_PIC_TIMER_H */

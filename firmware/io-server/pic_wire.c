@@ -92,28 +92,30 @@ static const uint8_t req_at[TETHER_BODY_VARIANTS] = {
 static uint8_t enc_fsr;
 static uint8_t enc_irp;
 
-static void walk_point(void)
-{
-    if (enc_irp) {
-        STATUS |= STATUS_IRP_MASK;
-    } else {
-        STATUS &= (uint8_t)~STATUS_IRP_MASK;
-    }
-    FSR = enc_fsr;
-    enc_fsr++;
-}
+/* Points FSR / IRP at the next byte of the struct walked.  A macro, not a
+ * function: sdcc 4.2.0 moved `INDF = v` ahead of a call that set FSR. */
+#define WALK_POINT()                              \
+    do {                                          \
+        if (enc_irp) {                            \
+            STATUS |= STATUS_IRP_MASK;            \
+        } else {                                  \
+            STATUS &= (uint8_t)~STATUS_IRP_MASK;  \
+        }                                         \
+        FSR = enc_fsr;                            \
+        enc_fsr++;                                \
+    } while (0)
 
 /* The next byte of the struct walked. */
 static uint8_t rep_byte(void)
 {
-    walk_point();
+    WALK_POINT();
     return INDF;
 }
 
 /* Stores the next byte of the struct walked. */
 static void req_byte(uint8_t v)
 {
-    walk_point();
+    WALK_POINT();
     INDF = v;
 }
 
