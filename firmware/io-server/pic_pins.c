@@ -5,8 +5,6 @@
 #include "servo.h"
 #include "tether_msg.h"
 
-/* Port A pins that are analog inputs and nothing else (AN0-AN4). */
-#define PINS_RA4 4u
 #define PINS_FIRST_PORTB 8u
 #define PINS_FIRST_PORTC 16u
 #define PINS_FIRST_PORTD 24u
@@ -133,12 +131,6 @@ uint8_t pins_set_mode(uint8_t pin, uint8_t mode)
         return TETHER_CODE_OUT_OF_RANGE;
     }
     if (mode == TETHER_PIN_SERVO) {
-        if (pin == PINS_RA4) {
-            return TETHER_CODE_OUT_OF_RANGE; /* open drain: cannot drive a pulse */
-        }
-        if (pin == PINS_PWM_PIN) {
-            pwm_off();
-        }
         return servo_attach(pin, SERVO_DEFAULT_MIN_US, SERVO_DEFAULT_MAX_US);
     }
     if (mode == TETHER_PIN_ANALOG && pin < PINS_FIRST_PORTE) {

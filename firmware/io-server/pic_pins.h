@@ -44,6 +44,8 @@
 #define PINS_TRIS_AND(port, m) do { PINS_INDIRECT(TRISA_ADDR, port); INDF &= (m); } while (0)
 /** The PWM pin: RC1, CCP2's output. */
 #define PINS_PWM_PIN 17u
+/** RA4: digital, but open drain when driven (no servo). */
+#define PINS_RA4 4u
 /** RC6 (TX) and RC7 (RX). */
 #define PINS_UART_TX 22u
 #define PINS_UART_RX 23u

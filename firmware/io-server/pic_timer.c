@@ -30,7 +30,7 @@
 /* The two slots, each by name: sdcc's pic14 code indexes arrays of 16-bit
  * values with a library multiply, and a constant index costs nothing. */
 static uint8_t slot_pin[SERVO_SLOTS]; /* SERVO_NO_PIN when the slot is free */
-static uint8_t slot_port[SERVO_SLOTS];
+static uint8_t slot_port[SERVO_SLOTS]; /* PORTx's address */
 static uint8_t slot_mask[SERVO_SLOTS];
 static uint16_t slot0_us;
 static uint16_t slot1_us;
@@ -47,18 +47,26 @@ uint32_t timer_ms;
 uint16_t timer_frame_us;
 uint16_t timer_cur_top = SERVO_FRAME_US;
 
-/* The pin of the interval running now (port index and the mask that
- * clears it) and of the one prepared (port, mask; 0 for the rest of the
- * frame, so the clear and the set always run).  Interrupt only. */
-static uint8_t cur_port;
-static uint8_t cur_clear = 0xFFu;
-static uint8_t next_port;
-static uint8_t next_mask;
+/* The pins the interrupt drives, in one object (one bank, one BANKSEL):
+ * the port (its address, for FSR) and the mask that clears the pin of the
+ * interval running now, and the port and mask that set the pin of the one
+ * prepared (mask 0 for the rest of the frame, so the clear and the set
+ * always run).  Interrupt only, but for the first values. */
+#define ISR_CUR_FSR 0u
+#define ISR_CUR_CLEAR 1u
+#define ISR_NEXT_FSR 2u
+#define ISR_NEXT_MASK 3u
+uint8_t timer_pins[4] = {PORTA_ADDR, 0xFFu, PORTA_ADDR, 0u};
+/* Cycles from the clear to the set in the interrupt (MOVF, MOVWF, MOVF,
+ * IORWF after the ANDWF): a pulse's pin rises this much after its
+ * interval starts and falls right as it ends, so the interval is the pulse
+ * plus this. */
+#define ISR_SKEW_CYCLES 4u
 static uint16_t next_top = SERVO_FRAME_US;
 /* The interval `next` times: slot 0, slot 1 or PHASE_REST. */
 static uint8_t next_phase = PHASE_REST;
-/* The interval running now is the rest of the frame. */
-static uint8_t cur_rest;
+/* The interval running now is the rest of the frame (the first is). */
+static uint8_t cur_rest = 1u;
 /* Microseconds of the pulses prepared in this frame. */
 static uint16_t frame_used;
 
@@ -67,9 +75,14 @@ static uint16_t frame_used;
 #define TIMER_ISR_BODY()                                                      \
 {                                                                             \
     uint8_t p;                                                                \
+    /* The pins first, back to back in fixed instructions (IRP 0: the  */ \
+    /* ports are below 0x100). */                                          \
+    __asm__("\tBANKSEL\t_timer_pins\n\tBCF\tSTATUS, 7\n"                     \
+            "\tMOVF\t(_timer_pins + 0), W\n\tMOVWF\tFSR\n"                    \
+            "\tMOVF\t(_timer_pins + 1), W\n\tANDWF\tINDF, F\n"                \
+            "\tMOVF\t(_timer_pins + 2), W\n\tMOVWF\tFSR\n"                    \
+            "\tMOVF\t(_timer_pins + 3), W\n\tIORWF\tINDF, F\n");              \
     PIR1 &= (uint8_t)~PIR1_CCP1IF_MASK;                                       \
-    PINS_PORT_AND(cur_port, cur_clear);                                       \
-    PINS_PORT_OR(next_port, next_mask);                                       \
     CCPR1H = CCPR1H_SAFE;                                                     \
     CCPR1L = (uint8_t)next_top;                                               \
     CCPR1H = (uint8_t)(next_top >> 8);                                        \
@@ -83,8 +96,8 @@ static uint16_t frame_used;
         timer_frame_us += timer_cur_top;                                      \
     }                                                                         \
     timer_cur_top = next_top;                                                 \
-    cur_port = next_port;                                                     \
-    cur_clear = (uint8_t)~next_mask;                                          \
+    timer_pins[ISR_CUR_FSR] = timer_pins[ISR_NEXT_FSR];                       \
+    timer_pins[ISR_CUR_CLEAR] = (uint8_t)~timer_pins[ISR_NEXT_MASK];          \
     p = next_phase;                                                           \
     cur_rest = (uint8_t)(p == PHASE_REST);                                    \
     /* Prepare the interval after this one: the next attached slot, or the    \
@@ -102,18 +115,17 @@ static uint16_t frame_used;
     }                                                                         \
     next_phase = p;                                                           \
     if (p == 0u) {                                                            \
-        next_port = slot_port[0];                                             \
-        next_mask = slot_mask[0];                                             \
-        next_top = slot0_us;                                                  \
-        frame_used = slot0_us;                                                \
+        timer_pins[ISR_NEXT_FSR] = slot_port[0];                              \
+        timer_pins[ISR_NEXT_MASK] = slot_mask[0];                             \
+        next_top = slot0_us + ISR_SKEW_CYCLES;                                \
+        frame_used = next_top;                                                \
     } else if (p == 1u) {                                                     \
-        next_port = slot_port[1];                                             \
-        next_mask = slot_mask[1];                                             \
-        next_top = slot1_us;                                                  \
-        frame_used += slot1_us;                                               \
+        timer_pins[ISR_NEXT_FSR] = slot_port[1];                              \
+        timer_pins[ISR_NEXT_MASK] = slot_mask[1];                             \
+        next_top = slot1_us + ISR_SKEW_CYCLES;                                \
+        frame_used += next_top;                                               \
     } else {                                                                  \
-        next_port = 0u;                                                       \
-        next_mask = 0u;                                                       \
+        timer_pins[ISR_NEXT_MASK] = 0u;                                       \
         next_top = (uint16_t)(SERVO_FRAME_US - frame_used);                   \
         frame_used = 0u;                                                      \
     }                                                                         \
@@ -242,7 +254,8 @@ static void slot_set(uint8_t s, uint16_t us)
 uint8_t servo_attach(uint8_t pin, uint16_t min_us, uint16_t max_us)
 {
     uint8_t s;
-    if (!pins_digital(pin) || min_us >= max_us || min_us < SERVO_LIMIT_MIN_US
+    /* RA4 is open drain when driven: it cannot give a pulse. */
+    if (!pins_digital(pin) || pin == PINS_RA4 || min_us >= max_us || min_us < SERVO_LIMIT_MIN_US
         || max_us > SERVO_LIMIT_MAX_US) {
         return TETHER_CODE_OUT_OF_RANGE;
     }
@@ -255,7 +268,7 @@ uint8_t servo_attach(uint8_t pin, uint16_t min_us, uint16_t max_us)
     }
     pins_set_level(pin, 0u);
     pins_make_output(pin);
-    slot_port[s] = PINS_PORT(pin);
+    slot_port[s] = (uint8_t)(PORTA_ADDR + PINS_PORT(pin));
     slot_mask[s] = PINS_MASK(pin);
     if (s == 0u) {
         slot0_min = min_us;
@@ -278,10 +291,11 @@ void servo_detach(uint8_t pin)
         /* The interrupt may have prepared or be running this pin's pulse:
          * forget it (the interval still runs its length, with no pin). */
         if (next_phase == s) {
-            next_mask = 0u;
+            timer_pins[ISR_NEXT_MASK] = 0u;
         }
-        if (cur_port == PINS_PORT(pin) && cur_clear == (uint8_t)~PINS_MASK(pin)) {
-            cur_clear = 0xFFu;
+        if (timer_pins[ISR_CUR_FSR] == slot_port[s]
+            && timer_pins[ISR_CUR_CLEAR] == (uint8_t)~slot_mask[s]) {
+            timer_pins[ISR_CUR_CLEAR] = 0xFFu;
         }
         pins_set_level(pin, 0u);
         INTCON |= INTCON_GIE_MASK;
@@ -349,9 +363,10 @@ uint16_t servo_read_us(uint8_t pin)
  * No calls, so it takes one of the 8 stack levels and no more. */
 void isr(void) __interrupt 0
 {
-    PIC_UART_ISR()
-    PIC_ENCODER_ISR()
+    /* The timer first: its pins move a fixed time after the match. */
     if (PIR1 & PIR1_CCP1IF_MASK) {
         TIMER_ISR_BODY()
     }
+    PIC_UART_ISR()
+    PIC_ENCODER_ISR()
 }

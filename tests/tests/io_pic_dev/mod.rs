@@ -296,4 +296,44 @@ impl Dev {
         }
         out
     }
+
+    /// Cycles of one run of the interrupt routine, from the vector to the instruction after RETFIE
+    /// (the next one that comes within a second).
+    fn one_isr(&mut self) -> u64 {
+        const VECTOR: u16 = 0x0004;
+        let pic = &mut self.board;
+        let stop = pic.run_until_pc(VECTOR, pic.cycles() + HZ).expect("runs");
+        assert_eq!(stop, RunStop::PcReached, "an interrupt within a second");
+        let start = pic.cycles();
+        let ret = pic.cpu().stack().last().expect("a return address");
+        let stop = pic.run_until_pc(ret, start + HZ).expect("runs");
+        assert_eq!(stop, RunStop::PcReached, "the interrupt returns");
+        let took = pic.cycles() - start;
+        self.collect();
+        took
+    }
+
+    /// Cycles of the interrupt routine, `samples` times each: (for a received byte, for the timer).
+    /// The timer's are taken with no input (then only TMR1 / CCP1 interrupts); the receive ones
+    /// while Pings arrive, keeping those shorter than any timer run (a timer match that comes
+    /// while the routine starts is served in the same run).
+    pub fn isr_cycles(&mut self, samples: usize) -> (Vec<u64>, Vec<u64>) {
+        self.run(50_000);
+        self.inbox.clear();
+        let timer: Vec<u64> = (0..samples).map(|_| self.one_isr()).collect();
+        let shortest_timer = timer.iter().copied().min().unwrap_or(u64::MAX);
+        let mut uart = Vec::new();
+        for i in 0..samples {
+            if self.board.uart_input_pending() == 0 {
+                self.send(&Envelope { seq: i as u8, body: Body::Ping { host_time_us: 0x0101_0101 } });
+            }
+            let took = self.one_isr();
+            if took < shortest_timer {
+                uart.push(took);
+            }
+        }
+        self.run(50_000);
+        self.inbox.clear();
+        (uart, timer)
+    }
 }
