@@ -4,10 +4,10 @@
 #   make -C firmware size     flash / RAM use of each AVR image (avr-size)
 #   make -C firmware test     the C protocol library's and crawler-q's learner's host tests
 # AVR programs need avr-gcc; PIC C programs need the cached sdcc pic14 (tools/build-sdcc-pic14.sh).
-AVR_PROGRAMS  := io-server io-server-firmata crawler-q
+AVR_PROGRAMS  := io-server-firmata crawler-q
 PIC_PROGRAMS  := pic14/hello pic14/table1 float-q
 # Built for both MCUs: `check` covers both images, `size` the AVR one.
-BOTH_PROGRAMS := compact-q
+BOTH_PROGRAMS := io-server compact-q
 PROGRAMS      := $(AVR_PROGRAMS) $(PIC_PROGRAMS) $(BOTH_PROGRAMS)
 
 .PHONY: all check size test $(PROGRAMS)

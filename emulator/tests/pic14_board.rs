@@ -426,3 +426,17 @@ fn a_program_memory_read_fills_eedath_eedata_and_ignores_the_next_two_instructio
     assert_eq!((b.register(0x70), b.register(0x71)), (0, 1), "the two instructions after RD are ignored");
     assert_eq!(b.cycles(), 9, "6 instructions, 2 ignored cycles, 1 instruction");
 }
+
+#[test]
+fn pcon_says_power_on_until_the_firmware_sets_por() {
+    // PCON (0x8E) is in bank 1.
+    const PCON: u16 = 0x8E;
+    let mut pic = board(&[bsf(STATUS, RP0), movlw(0x03), movwf(PCON), goto(3)], CONFIG_WDT_OFF);
+    // Register 2-8: POR reads 0 after a power-on reset ("must be set in software").
+    assert_eq!(pic.register(PCON) & 0x02, 0, "POR clear after power-on");
+    pic.run_until(10).expect("runs");
+    assert_eq!(pic.register(PCON) & 0x03, 0x03, "set by the firmware");
+    // `reset` is a power cycle: POR clear again, so firmware can tell a power-on from a restart.
+    pic.reset();
+    assert_eq!(pic.register(PCON) & 0x02, 0, "POR clear after the power cycle");
+}

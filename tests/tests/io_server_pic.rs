@@ -501,3 +501,49 @@ cycles.sort_unstable();
     assert!(max < 2 * BYTE_CYCLES, "a received byte costs {max} cycles");
 }
 
+
+/// Runs tools/gpsim-usart on the committed image's .cod up to `symbol`: (cycles, TXREG bytes).
+fn gpsim_to(symbol: &str) -> (u64, Vec<u8>) {
+    let root = tether_tests::repo_root();
+    let out = std::process::Command::new(root.join("tools/gpsim-usart"))
+        .arg(root.join("firmware/images/pic16f877/io-server-alice.cod"))
+        .arg(symbol)
+        .output()
+        .expect("tools/gpsim-usart runs (gpsim installed?)");
+    assert!(out.status.success(), "gpsim: {}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let cycles = err
+        .lines()
+        .find_map(|l| l.strip_prefix("gpsim: ")?.split_whitespace().next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no cycle count from gpsim: {err}"));
+    (cycles, out.stdout)
+}
+
+#[test]
+#[ignore = "oracle: gpsim"]
+fn boot_agrees_with_gpsim_to_the_cycle() {
+    // Start-up, the board set-up and the boot Identity built and encoded (table-driven encoder, CRC,
+    // COBS): pure CPU work, the same cycle in both emulators.
+    let (g_send, _) = gpsim_to("_cq_send");
+    let mut dev = Dev::new();
+    let at = dev.symbol("_cq_send") as u16;
+    assert_eq!(dev.pic_mut().run_until_pc(at, HZ).expect("runs"), tether_emulator::pic14::RunStop::PcReached);
+    let ours = dev.cycles();
+    println!("first entry of cq_send: tether {ours} cycles, gpsim {g_send}");
+    assert_eq!(ours, g_send, "cycles to the first cq_send");
+    // Then the frame goes out through the USART, polled on TXIF, until the main loop's first
+    // report poll: the same bytes handed to TXREG.
+    let (g_poll, g_bytes) = gpsim_to("_io_reports_poll");
+    let at = dev.symbol("_io_reports_poll") as u16;
+    assert_eq!(dev.pic_mut().run_until_pc(at, HZ).expect("runs"), tether_emulator::pic14::RunStop::PcReached);
+    let ours_poll = dev.cycles();
+    dev.run(5_000); // the last bytes leave the shift register
+    let boot = dev.wait_frame(HZ).expect("the boot Identity");
+    println!("first entry of io_reports_poll: tether {ours_poll} cycles, gpsim {g_poll}");
+    assert_eq!(boot.bytes, g_bytes, "the bytes written to TXREG");
+    // Polling TXIF, tether leaves the wait a few loop turns later than gpsim: the shift clock's phase
+    // (emulator/tests/pic_corpus/PROVENANCE.md, "USART transmit polling"; firmware/pic14/hello has the
+    // same 9 cycles). Everything before the first byte agrees to the cycle (above).
+    assert!(ours_poll.abs_diff(g_poll) <= 12, "tether {ours_poll}, gpsim {g_poll}");
+}
+

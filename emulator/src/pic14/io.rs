@@ -46,6 +46,8 @@ const SLOT_ADC: usize = 7;
 const SLOT_CCP1: usize = 8;
 /// Scheduler slot: CCP2's PWM output falls.
 const SLOT_CCP2: usize = 9;
+/// PCON after a power-on reset: POR (bit 1) clear, BOR (bit 0) set.
+const PCON_AFTER_POWER_ON: u8 = 0x01;
 /// Scheduler slot: CCP1's compare match.
 const SLOT_CMP1: usize = 10;
 /// Scheduler slot: CCP2's compare match.
@@ -239,7 +241,9 @@ impl Io {
     }
 
     /// Power-on: registers reset, RAM and port latches cleared (undefined on a chip; zero keeps runs
-    /// deterministic and matches gpsim), PCON.POR and BOR set.
+    /// deterministic and matches gpsim), PCON.POR clear ("0 = A Power-on Reset occurred (must be set in
+    /// software after a Power-on Reset occurs)", Register 2-8; gpsim agrees) and BOR set (unknown after
+    /// a power-on reset, Table 12-4).
     pub fn power_on(&mut self, cycle: u64) {
         self.ram.fill(0);
         for p in &mut self.gpio.ports {
@@ -248,7 +252,7 @@ impl Io {
         self.intcon = 0;
         self.reset_registers(cycle);
         self.usart.power_on();
-        self.pcon = 0x03;
+        self.pcon = PCON_AFTER_POWER_ON;
     }
 
     /// The general-purpose RAM, indexed by canonical 9-bit address (0x70..0x7F for the shared area).
