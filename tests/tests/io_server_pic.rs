@@ -547,3 +547,54 @@ fn boot_agrees_with_gpsim_to_the_cycle() {
     assert!(ours_poll.abs_diff(g_poll) <= 12, "tether {ours_poll}, gpsim {g_poll}");
 }
 
+
+/// Cycles io-server spends per request kind (the figures of docs/BENCHMARKS.md, "io-server on the
+/// PIC16F877"): `answer` from entering `io_answer` (the request decoded) to entering `cq_send` (the
+/// reply encoded, CRC and COBS next); `turnaround` from the end of the request's last byte to the
+/// start of the reply's first. `cargo test -p tether-tests --test io_server_pic -- --nocapture
+/// cycles_per_request` prints the table.
+#[test]
+fn cycles_per_request_kind() {
+    let (mut dev, _) = Dev::booted();
+    assert_eq!(dev.request(1, Body::ServoConfig { pin: 24, min_pulse_us: 1_000, max_pulse_us: 2_000 }), Body::Ack);
+    let requests = [
+        ("IdentityRequest", Body::IdentityRequest),
+        ("Ping", Body::Ping { host_time_us: 123_456_789 }),
+        ("SetPinMode", Body::SetPinMode { pin: 26, mode: PinMode::Output }),
+        ("DigitalWrite", Body::DigitalWrite { pin: 26, high: true }),
+        ("DigitalRead", Body::DigitalRead { pin: 27 }),
+        ("AnalogRead", Body::AnalogRead { channel: 2 }),
+        ("AnalogWrite", Body::AnalogWrite { pin: 17, value: 100 }),
+        ("SamplingInterval", Body::SamplingInterval { interval_ms: 100 }),
+        ("ServoConfig", Body::ServoConfig { pin: 25, min_pulse_us: 1_000, max_pulse_us: 2_000 }),
+        ("ServoWrite (angle)", Body::ServoWrite { pin: 24, value: ServoValue::Angle(90) }),
+        ("CapabilityQuery", Body::CapabilityQuery),
+        ("Observe", Body::Observe),
+        ("Act", Body::Act { action: 0 }),
+        ("RewardStatsRead", Body::RewardStatsRead { first_minute: 0 }),
+        ("Act (out of range)", Body::Act { action: 9 }),
+    ];
+    let answer = dev.symbol("_io_answer") as u16;
+    let send = dev.symbol("_cq_send") as u16;
+    println!("| request | bytes in | bytes out | answer (cycles) | turnaround (cycles) |");
+    println!("|---|---:|---:|---:|---:|");
+    for (i, (name, body)) in requests.into_iter().enumerate() {
+        dev.run(30_000);
+        dev.inbox.clear();
+        let mut wire = [0u8; tether_protocol::MAX_FRAME];
+        let n = tether_protocol::encode(&Envelope { seq: 10 + i as u8, body: body.clone() }, &mut wire).expect("encodes");
+        let t0 = dev.cycles();
+        dev.send_raw(&wire[..n]);
+        let pic = dev.pic_mut();
+        assert_eq!(pic.run_until_pc(answer, t0 + HZ).expect("runs"), tether_emulator::pic14::RunStop::PcReached, "{name}");
+        let c0 = pic.cycles();
+        assert_eq!(pic.run_until_pc(send, t0 + HZ).expect("runs"), tether_emulator::pic14::RunStop::PcReached, "{name}");
+        let c1 = pic.cycles();
+        let reply = dev.wait_frame(HZ).expect("a reply");
+        let first = reply.cycle - (reply.bytes.len() as u64 - 1) * BYTE_CYCLES - BYTE_CYCLES;
+        let turnaround = first.saturating_sub(t0 + n as u64 * BYTE_CYCLES);
+        println!("| {name} | {n} | {} | {} | {turnaround} |", reply.bytes.len(), c1 - c0);
+        // Handled well inside a 20 ms servo frame, the ADC's conversions included.
+        assert!(c1 - c0 < 20_000, "{name}: {} cycles", c1 - c0);
+    }
+}
