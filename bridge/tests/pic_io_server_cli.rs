@@ -16,14 +16,29 @@ fn tether(args: &[&str]) -> Output {
 }
 
 fn ok(out: &Output) -> String {
-    assert!(out.status.success(), "status {:?}, stderr {}", out.status, String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "status {:?}, stderr {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8(out.stdout.clone()).expect("UTF-8")
 }
 
 #[test]
 fn identify_names_the_pic_io_server() {
-    let text = ok(&tether(&["identify", "--device", &format!("emulated:pic16f877:{IMAGE}")]));
-    for want in ["io-srv-alice 0.1.0", "Pic16f877 at 4000000 Hz", "flash 14336 B, RAM 368 B, EEPROM 256 B", "max frame  26 B", "pin-io, servo, robot"] {
+    let text = ok(&tether(&[
+        "identify",
+        "--device",
+        &format!("emulated:pic16f877:{IMAGE}"),
+    ]));
+    for want in [
+        "io-srv-alice 0.1.0",
+        "Pic16f877 at 4000000 Hz",
+        "flash 14336 B, RAM 368 B, EEPROM 256 B",
+        "max frame  26 B",
+        "pin-io, servo, robot",
+    ] {
         assert!(text.contains(want), "{want:?} in {text}");
     }
 }
@@ -32,11 +47,29 @@ fn identify_names_the_pic_io_server() {
 fn budget_fits_the_chip_with_its_stack() {
     let text = ok(&tether(&["budget", "--mcu", "pic16f877", IMAGE]));
     assert!(text.starts_with("Program uses "), "{text}");
-    let out = tether(&["budget", "--mcu", "pic16f877", "--run", "--seconds", "1", "--json", "--max-flash", "100%", "--max-ram", "100%", IMAGE]);
+    let out = tether(&[
+        "budget",
+        "--mcu",
+        "pic16f877",
+        "--run",
+        "--seconds",
+        "1",
+        "--json",
+        "--max-flash",
+        "100%",
+        "--max-ram",
+        "100%",
+        IMAGE,
+    ]);
     let v: serde_json::Value = serde_json::from_str(&ok(&out)).expect("JSON");
-    let words = v["static"]["program_words"]["used"].as_u64().expect("words");
+    let words = v["static"]["program_words"]["used"]
+        .as_u64()
+        .expect("words");
     let ram = v["static"]["ram"]["used"].as_u64().expect("RAM");
-    println!("io-server on the PIC16F877: {words} words, {ram} bytes; run {}", v["run"]["stack"]);
+    println!(
+        "io-server on the PIC16F877: {words} words, {ram} bytes; run {}",
+        v["run"]["stack"]
+    );
     assert!(words <= 8_192 && ram <= 368, "{words} words, {ram} bytes");
     assert_eq!(v["run"]["stack"]["overflows"], 0);
     assert!(v["run"]["stack"]["peak_depth"].as_u64().expect("peak") <= 8);

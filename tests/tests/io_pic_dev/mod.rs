@@ -29,7 +29,10 @@ fn tick_cycles() -> u64 {
 /// The committed image and its map.
 pub fn image_paths() -> (std::path::PathBuf, std::path::PathBuf) {
     let dir = repo_root().join("firmware/images/pic16f877");
-    (dir.join("io-server-alice.hex"), dir.join("io-server-alice.map"))
+    (
+        dir.join("io-server-alice.hex"),
+        dir.join("io-server-alice.map"),
+    )
 }
 
 /// One frame the device sent.
@@ -80,7 +83,9 @@ fn load() -> (Pic16f877, Vec<(String, u32)>) {
     for line in map_text.lines() {
         let mut parts = line.split_whitespace();
         if let (Some(name), Some(addr), Some("data")) = (parts.next(), parts.next(), parts.next())
-            && let Some(v) = addr.strip_prefix("0x").and_then(|h| u32::from_str_radix(h, 16).ok())
+            && let Some(v) = addr
+                .strip_prefix("0x")
+                .and_then(|h| u32::from_str_radix(h, 16).ok())
         {
             symbols.push((name.to_string(), v));
         }
@@ -98,12 +103,20 @@ impl Dev {
     /// The board wired to Alice in `maze`, her noise from `seed`, by the PIC's default pin map.
     pub fn with_alice(maze: MazeKind, seed: u64) -> Self {
         let (mut board, symbols) = load();
-        let mut world = AliceWired::new(Maze::new(maze), AlicePins::for_mcu(McuKind::Pic16f877), seed);
+        let mut world = AliceWired::new(
+            Maze::new(maze),
+            AlicePins::for_mcu(McuKind::Pic16f877),
+            seed,
+        );
         world.attach(&mut board).expect("Alice wires to the PIC");
         Self::with_world(board, Some(world), symbols)
     }
 
-    fn with_world(board: Pic16f877, world: Option<AliceWired>, symbols: Vec<(String, u32)>) -> Self {
+    fn with_world(
+        board: Pic16f877,
+        world: Option<AliceWired>,
+        symbols: Vec<(String, u32)>,
+    ) -> Self {
         Self {
             board,
             world,
@@ -193,7 +206,9 @@ impl Dev {
             && now >= self.next_tick
         {
             let edges = std::mem::take(&mut self.fresh);
-            world.tick(&mut self.board, now as f64 / HZ as f64, &edges).expect("the world ticks");
+            world
+                .tick(&mut self.board, now as f64 / HZ as f64, &edges)
+                .expect("the world ticks");
             self.next_tick = (self.next_tick + tick_cycles()).max(now + 1);
         }
         assert_eq!(report.overflows, 0, "the hardware stack overflowed");
@@ -205,7 +220,11 @@ impl Dev {
             self.partial.push(byte);
             if let Some(result) = self.decoder.push_envelope(byte) {
                 let bytes = std::mem::take(&mut self.partial);
-                self.inbox.push_back(Received { cycle, msg: result, bytes });
+                self.inbox.push_back(Received {
+                    cycle,
+                    msg: result,
+                    bytes,
+                });
             } else if byte == 0 {
                 self.partial.clear();
             }
@@ -236,14 +255,30 @@ impl Dev {
     /// Sends `body` with `seq`, returns the reply's body and the cycle of its last byte, checking
     /// its seq and that it re-encodes to the very bytes received.
     pub fn request_at(&mut self, seq: u8, body: Body) -> (u64, Body) {
-        self.send(&Envelope { seq, body: body.clone() });
+        self.send(&Envelope {
+            seq,
+            body: body.clone(),
+        });
         loop {
-            let got = self.wait_frame(HZ).unwrap_or_else(|| panic!("no reply to {body:?}"));
-            let env = got.msg.clone().unwrap_or_else(|e| panic!("reply to {body:?} undecodable: {e}"));
+            let got = self
+                .wait_frame(HZ)
+                .unwrap_or_else(|| panic!("no reply to {body:?}"));
+            let env = got
+                .msg
+                .clone()
+                .unwrap_or_else(|e| panic!("reply to {body:?} undecodable: {e}"));
             let mut wire = [0u8; MAX_FRAME];
             let n = encode(&env, &mut wire).expect("a reply re-encodes");
-            assert_eq!(&wire[..n], &got.bytes[..], "the device's frame for {:?} is the host's encoding", env.body);
-            let report = matches!(env.body, Body::AnalogValue { .. } | Body::DigitalPortValue { .. });
+            assert_eq!(
+                &wire[..n],
+                &got.bytes[..],
+                "the device's frame for {:?} is the host's encoding",
+                env.body
+            );
+            let report = matches!(
+                env.body,
+                Body::AnalogValue { .. } | Body::DigitalPortValue { .. }
+            );
             if report && env.seq != seq {
                 self.reports.push(got);
                 continue;
@@ -270,7 +305,9 @@ impl Dev {
 
     /// Sets the voltage on ADC channel `ch`.
     pub fn set_adc(&mut self, ch: u8, volts: f64) {
-        self.board.set_adc_voltage(ch, volts).expect("an ADC channel");
+        self.board
+            .set_adc_voltage(ch, volts)
+            .expect("an ADC channel");
     }
 
     /// The wired Alice.
@@ -325,7 +362,12 @@ impl Dev {
         let mut uart = Vec::new();
         for i in 0..samples {
             if self.board.uart_input_pending() == 0 {
-                self.send(&Envelope { seq: i as u8, body: Body::Ping { host_time_us: 0x0101_0101 } });
+                self.send(&Envelope {
+                    seq: i as u8,
+                    body: Body::Ping {
+                        host_time_us: 0x0101_0101,
+                    },
+                });
             }
             let took = self.one_isr();
             if took < shortest_timer {
