@@ -347,18 +347,6 @@ uint8_t servo_write_deg(uint8_t pin, uint8_t deg)
     return servo_write_us(pin, us);
 }
 
-uint16_t servo_read_us(uint8_t pin)
-{
-    uint8_t s = find(pin);
-    uint16_t t = 0;
-    if (pin != SERVO_NO_PIN && s != SERVO_SLOTS) {
-        INTCON &= (uint8_t)~INTCON_GIE_MASK;
-        t = (s == 0u) ? slot0_us : slot1_us;
-        INTCON |= INTCON_GIE_MASK;
-    }
-    return t;
-}
-
 /* The one interrupt routine: the USART's bytes, the encoders, the timer.
  * No calls, so it takes one of the 8 stack levels and no more. */
 void isr(void) __interrupt 0

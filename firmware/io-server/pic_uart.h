@@ -11,8 +11,8 @@
 
 #include <stdint.h>
 
-/** Receive ring (a power of two): 16 bytes, 8.3 ms of input. */
-#define UART_RX_RING 16u
+/** Receive ring (a power of two): 32 bytes, 16.6 ms of input. */
+#define UART_RX_RING 32u
 #define UART_RING_MASK (UART_RX_RING - 1u)
 
 /** Received bytes, written by the interrupt at uart_head. */

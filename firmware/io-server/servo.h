@@ -50,7 +50,9 @@ uint8_t servo_write_us(uint8_t pin, uint16_t us);
  *  TETHER_CODE_OUT_OF_RANGE if not attached or above 180, else _NONE. */
 uint8_t servo_write_deg(uint8_t pin, uint8_t deg);
 
-/** The pulse of an attached servo in microseconds, 0 if not attached. */
+/** The pulse of an attached servo in microseconds, 0 if not attached.
+ *  (ATmega328P only: nothing calls it on the PIC16F877, whose program
+ *  memory has no word to spare for it.) */
 uint16_t servo_read_us(uint8_t pin);
 
 #endif /* IO_SERVO_H */
