@@ -1348,3 +1348,71 @@ fn cycles_per_request_kind() {
         assert!(c1 - c0 < 20_000, "{name}: {} cycles", c1 - c0);
     }
 }
+
+fn frame(seq: u8, body: Body) -> Vec<u8> {
+    let mut wire = [0u8; tether_protocol::MAX_FRAME];
+    let n = tether_protocol::encode(&Envelope { seq, body }, &mut wire).expect("encodes");
+    wire[..n].to_vec()
+}
+
+#[test]
+fn back_to_back_requests_wait_in_the_ring_while_replies_go_out() {
+    let (mut dev, _) = Dev::booted();
+    // Three Pings hard on the heels of an Act: their 30 bytes arrive while the device is still
+    // answering, and wait in the 32-byte receive ring.
+    let mut burst = frame(1, Body::Act { action: 3 });
+    for seq in 2..5 {
+        burst.extend(frame(
+            seq,
+            Body::Ping {
+                host_time_us: u32::from(seq),
+            },
+        ));
+    }
+    dev.send_raw(&burst);
+    dev.run(200_000);
+    let seqs: Vec<u8> = dev
+        .inbox
+        .drain(..)
+        .map(|r| r.msg.expect("decodable").seq)
+        .collect();
+    assert_eq!(seqs, [1, 2, 3, 4]);
+    assert_eq!(counters(&mut dev)[7], 0, "nothing lost to a full ring");
+}
+
+#[test]
+fn a_flood_loses_bytes_counted_and_the_device_recovers() {
+    let (mut dev, _) = Dev::booted();
+    // 20 IdentityRequests back to back (120 bytes in 62 ms) ask for 720 bytes (375 ms) of replies:
+    // the ring overflows while the device sends, and what it cannot keep is dropped and counted.
+    let mut flood = Vec::new();
+    for seq in 0..20 {
+        flood.extend(frame(seq, Body::IdentityRequest));
+    }
+    dev.send_raw(&flood);
+    dev.run(1_000_000);
+    let replies: Vec<_> = dev.inbox.drain(..).collect();
+    assert!(
+        replies.len() < 20,
+        "all 20 answered: the ring never overflowed?"
+    );
+    assert!(replies.iter().all(|r| r.msg.is_ok()), "every reply decodes");
+    dev.send_raw(&[0]);
+    dev.run(20_000);
+    dev.inbox.clear();
+    let c = counters(&mut dev);
+    assert!(c[7] > 0, "bytes lost to the full ring are counted: {c:?}");
+    println!(
+        "flood: {} of 20 Identity requests answered, {} bytes lost to the full ring, counters {c:?}",
+        replies.len(),
+        c[7]
+    );
+    assert!(matches!(
+        dev.request(99, Body::Ping { host_time_us: 5 }),
+        Body::Pong {
+            host_time_us: 5,
+            ..
+        }
+    ));
+    assert_eq!(dev.boots(), 1);
+}
