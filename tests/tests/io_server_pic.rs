@@ -1416,3 +1416,128 @@ fn a_flood_loses_bytes_counted_and_the_device_recovers() {
     ));
     assert_eq!(dev.boots(), 1);
 }
+
+/// A request of a random kind with random field values (in range or not).
+fn random_request(rng: &mut Rng) -> Body {
+    let r = |rng: &mut Rng, n: u64| rng.next_u64() % n;
+    let pin = |rng: &mut Rng| (rng.next_u64() % 40) as u8;
+    match r(rng, 16) {
+        0 => Body::IdentityRequest,
+        1 => Body::Ping {
+            host_time_us: rng.next_u64() as u32,
+        },
+        2 => Body::SetPinMode {
+            pin: pin(rng),
+            mode: [
+                PinMode::Input,
+                PinMode::Output,
+                PinMode::Analog,
+                PinMode::Pwm,
+                PinMode::Servo,
+                PinMode::InputPullup,
+            ][r(rng, 6) as usize],
+        },
+        3 => Body::DigitalWrite {
+            pin: pin(rng),
+            high: r(rng, 2) == 1,
+        },
+        4 => Body::DigitalRead { pin: pin(rng) },
+        5 => Body::AnalogWrite {
+            pin: pin(rng),
+            value: r(rng, 300) as u16,
+        },
+        6 => Body::AnalogRead {
+            channel: r(rng, 10) as u8,
+        },
+        7 => Body::ReportAnalog {
+            channel: r(rng, 10) as u8,
+            enable: false,
+        },
+        8 => Body::ReportDigital {
+            port: r(rng, 7) as u8,
+            enable: false,
+        },
+        9 => Body::SamplingInterval {
+            interval_ms: r(rng, 200) as u16,
+        },
+        10 => Body::ServoConfig {
+            pin: pin(rng),
+            min_pulse_us: r(rng, 3_500) as u16,
+            max_pulse_us: r(rng, 3_500) as u16,
+        },
+        11 => Body::ServoWrite {
+            pin: pin(rng),
+            value: if r(rng, 2) == 0 {
+                ServoValue::Angle(r(rng, 256) as u8)
+            } else {
+                ServoValue::Micros(r(rng, 4_000) as u16)
+            },
+        },
+        12 => Body::CapabilityQuery,
+        13 => Body::Observe,
+        14 => Body::Act {
+            action: r(rng, 6) as u8,
+        },
+        _ => Body::RewardStatsRead {
+            first_minute: r(rng, 14) as u16,
+        },
+    }
+}
+
+#[test]
+fn random_requests_and_broken_frames_leave_it_answering() {
+    let (mut dev, _) = Dev::booted();
+    let mut rng = Rng::new(11);
+    let mut answered = 0;
+    for i in 0..3_000u32 {
+        let seq = (i % 250) as u8 + 1;
+        let mut wire = frame(seq, random_request(&mut rng));
+        let kind = rng.next_u64() % 8;
+        if kind == 0 && wire.len() > 3 {
+            // Corrupted: one byte changed (the reply is an Error, or nothing for a lost delimiter).
+            let at = (rng.next_u64() % (wire.len() as u64 - 1)) as usize;
+            wire[at] ^= 1 << (rng.next_u64() % 8);
+            dev.send_raw(&wire);
+            dev.send_raw(&[0]);
+            dev.run(60_000);
+            dev.inbox.clear();
+            continue;
+        }
+        if kind == 1 {
+            // Oversize: 30 to 90 non-zero bytes, then the delimiter.
+            let n = 30 + (rng.next_u64() % 60) as usize;
+            let long: Vec<u8> = (0..n)
+                .map(|_| (rng.next_u64() % 255) as u8 + 1)
+                .chain([0])
+                .collect();
+            dev.send_raw(&long);
+            let r = dev.wait_frame(HZ).expect("a reply to an oversize frame");
+            assert_eq!(
+                r.msg,
+                Ok(Envelope {
+                    seq: 0,
+                    body: Body::Error {
+                        code: ErrorCode::TooLong
+                    }
+                })
+            );
+            dev.run(10_000);
+            dev.inbox.clear();
+            continue;
+        }
+        dev.send_raw(&wire);
+        let reply = dev
+            .wait_frame(HZ)
+            .unwrap_or_else(|| panic!("no reply to request {i}"));
+        let env = reply.msg.expect("a decodable reply");
+        assert_eq!(env.seq, seq, "request {i}: {:?}", env.body);
+        answered += 1;
+    }
+    let c = counters(&mut dev);
+    println!(
+        "3,000 frames: {answered} valid requests answered, counters {c:?}, stack peak {} of 8",
+        dev.max_stack
+    );
+    assert_eq!(dev.boots(), 1, "no restart");
+    assert_eq!(c[7], 0, "nothing lost to the ring, one request at a time");
+}
