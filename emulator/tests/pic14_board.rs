@@ -440,3 +440,16 @@ fn pcon_says_power_on_until_the_firmware_sets_por() {
     pic.reset();
     assert_eq!(pic.register(PCON) & 0x02, 0, "POR clear after the power cycle");
 }
+
+#[test]
+fn fill_ram_sets_every_general_purpose_byte() {
+    let mut pic = board(&[goto(0)], CONFIG_WDT_OFF);
+    pic.fill_ram(0xA5);
+    for addr in [0x20u16, 0x6F, 0x70, 0x7F, 0xA0, 0xEF, 0x110, 0x16F, 0x190, 0x1EF] {
+        assert_eq!(pic.register(addr), 0xA5, "{addr:#x}");
+    }
+    // The shared area is the same bytes from every bank.
+    assert_eq!(pic.register(0xF0), 0xA5);
+    pic.reset();
+    assert_eq!(pic.register(0x20), 0, "a power cycle clears it again");
+}

@@ -13,13 +13,28 @@ static const char firmware_name[] = ROBOT_FIRMWARE_NAME;
 tether_req_t io_req;
 tether_rep_t io_rep;
 
-static uint8_t report_seq = 1;       /* seq of unsolicited reports */
+/* All set by io_core_init. */
+static uint8_t report_seq;           /* seq of unsolicited reports */
 static uint8_t analog_reports;       /* bit c: report ADC channel c */
 static uint8_t digital_reports;      /* bit p: report port p */
 static uint8_t port_last[IO_PORTS];  /* levels last reported */
 static uint8_t port_fresh;           /* bit p: report port p even if unchanged */
-static uint16_t interval_ms = IO_DEFAULT_INTERVAL_MS;
+static uint16_t interval_ms;
 static uint32_t last_report_ms;
+
+void io_core_init(void)
+{
+    uint8_t i;
+    report_seq = 1u; /* the boot Identity has seq 0 */
+    analog_reports = 0u;
+    digital_reports = 0u;
+    port_fresh = 0u;
+    for (i = 0; i < IO_PORTS; i++) {
+        port_last[i] = 0u;
+    }
+    interval_ms = IO_DEFAULT_INTERVAL_MS;
+    last_report_ms = 0u;
+}
 
 void io_send_error(uint8_t seq, uint8_t code)
 {

@@ -24,6 +24,11 @@ extern tether_req_t io_req;
 /** The reply being built (sent by io_send). */
 extern tether_rep_t io_rep;
 
+/** Sets io_core's state to its start: no reports, the default interval.
+ *  Call once before the first request: sdcc's pic14 start-up clears no
+ *  RAM (only variables with an initial value get one). */
+void io_core_init(void);
+
 /** Encodes io_rep as a frame and sends it: the MCU's own (main.c,
  *  main_pic16f877.c). */
 void io_send(void);

@@ -111,6 +111,7 @@ int main(void)
     robot_init();
     uart_init();
     tether_stream_init(&rx);
+    io_core_init();
     sei();
     io_send_identity(0);
     for (;;) {

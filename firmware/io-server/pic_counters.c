@@ -22,6 +22,14 @@ pic_counters_t pic_counters;
         FSR = (uint8_t)((uint8_t)(uint16_t)&pic_counters + (i) + (i));  \
     } while (0)
 
+void pic_counters_init(void)
+{
+    uint8_t i;
+    for (i = 0; i < 2u * COUNTER_COUNT; i++) {
+        pic_counters.b[i] = 0u;
+    }
+}
+
 void counter_inc(uint8_t i)
 {
     if (i < COUNTER_COUNT) {

@@ -20,6 +20,9 @@ typedef union {
 /** The counters (counter_inc / counter_get, and the interrupt). */
 extern pic_counters_t pic_counters;
 
+/** Zeroes every counter (sdcc's pic14 start-up clears no RAM). */
+void pic_counters_init(void);
+
 /* The interrupt's counters, by byte offset (literals for the assembler). */
 #if COUNTER_RX_RING_FULL != 7u || COUNTER_UART_OVERRUN != 8u || COUNTER_UART_FRAME_ERROR != 9u
 #error "counters.h renumbered: update the byte offsets below"

@@ -1,5 +1,6 @@
 /* pic_encoder.c - encoder.h on the PIC16F877: single-channel wheel
- * encoders on two of RB4..RB7 (the pin map's ROBOT_ENCODER_PINS, inputs
+ * encoders on two of RB4..RB7 (the pin map's ROBOT_ENCODER_LEFT_MASK and
+ * _RIGHT_MASK, inputs
  * with PORTB's weak pull-ups), counted by the PORTB change interrupt
  * (RBIE; PIC_ENCODER_ISR).  Every edge counts, up or down by the sign the
  * robot's last action gave the wheel.
@@ -15,7 +16,6 @@
 /* OPTION_REG bit 7: 0 turns PORTB's weak pull-ups on. */
 #define ENC_NOT_RBPU 0x80u
 
-static const uint8_t enc_masks[ENCODER_MAX] = ROBOT_ENCODER_MASKS;
 enc_count_t enc_count0;
 enc_count_t enc_count1;
 volatile uint8_t enc_back0;
@@ -33,8 +33,8 @@ void encoder_init(uint8_t count)
     enc_count1.v = 0;
     enc_back0 = 0u;
     enc_back1 = 0u;
-    enc_mask0 = count >= 1u ? enc_masks[0] : 0u;
-    enc_mask1 = count >= 2u ? enc_masks[1] : 0u;
+    enc_mask0 = count >= 1u ? ROBOT_ENCODER_LEFT_MASK : 0u;
+    enc_mask1 = count >= 2u ? ROBOT_ENCODER_RIGHT_MASK : 0u;
     m = (uint8_t)(enc_mask0 | enc_mask1);
     if (m == 0u) {
         return;

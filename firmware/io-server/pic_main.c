@@ -32,7 +32,7 @@ __code uint16_t __at(CONFIG_WORD_ADDR) cfg = TETHER_PIC16F877_CONFIG_DEFAULT;
  *  clear), so a restart without one (a jump to 0, a stack overflow's
  *  wrong return, a brown-out) makes it 2 or more; tests read it by its
  *  symbol.  Not initialised by the start-up code (sdcc pic14 clears no
- *  RAM it has no initial value for). */
+ *  RAM it has no initial value for: idata.c only copies initial values). */
 uint8_t io_boots;
 
 /* A frame is half received: cq_buf holds it (no report may be built). */
@@ -91,8 +91,14 @@ void main(void)
     }
     PCON |= PCON_NOT_POR_MASK | PCON_NOT_BOR_MASK;
     io_boots++;
+    /* sdcc's pic14 start-up clears no RAM: everything that needs a first
+     * value gets it here or in the init functions (cq_wire.c's receive
+     * state through its own rx_reset, in this module). */
     frame_open = 0u;
     discarding = 0u;
+    rx_reset();
+    pic_counters_init();
+    io_core_init();
     pins_init();
     servo_init();
     clock_init();

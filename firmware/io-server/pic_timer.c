@@ -133,6 +133,11 @@ static uint16_t frame_used;
 
 void clock_init(void)
 {
+    /* sdcc's pic14 start-up clears no RAM. */
+    timer_us = 0u;
+    timer_ms = 0u;
+    timer_frame_us = 0u;
+    frame_used = 0u;
     TMR1H = 0u;
     TMR1L = 0u;
     CCPR1L = (uint8_t)SERVO_FRAME_US;
@@ -143,23 +148,31 @@ void clock_init(void)
     T1CON = T1CON_TMR1ON_MASK;
 }
 
-/* Microseconds since the frame began: the pulses that ended, TMR1, and the
- * interval just ended if its match is pending (CCP1IF set, the interrupt
- * not yet run: then TMR1 is read again, after the reset for sure).
- * Interrupts off.  now_rest says a frame ended and is not yet counted. */
-static uint8_t now_rest;
-static uint16_t frame_now(void)
+/* What clock_micros read last, for clock_millis: the milliseconds of the
+ * frames that ended, and the microseconds since the frame began. */
+static uint32_t snap_ms;
+static uint16_t snap_frame;
+
+uint32_t clock_micros(void)
 {
-    uint16_t t;
-    uint8_t hi = TMR1H;
-    uint8_t lo = TMR1L;
-    uint16_t f = timer_frame_us;
-    now_rest = 0u;
+    uint32_t t;
+    uint16_t f;
+    uint8_t hi;
+    uint8_t lo;
+    INTCON &= (uint8_t)~INTCON_GIE_MASK;
+    t = timer_us;
+    snap_ms = timer_ms;
+    f = timer_frame_us;
+    hi = TMR1H;
+    lo = TMR1L;
     if (hi != TMR1H) {
         hi = TMR1H;
         lo = TMR1L;
     }
     if (PIR1 & PIR1_CCP1IF_MASK) {
+        /* A match the interrupt has not served yet: it came before this
+         * test, maybe after the read, so read again (after it for sure), and
+         * count the interval that ended. */
         hi = TMR1H;
         lo = TMR1L;
         if (hi != TMR1H) {
@@ -167,28 +180,17 @@ static uint16_t frame_now(void)
             lo = TMR1L;
         }
         if (cur_rest) {
-            /* A new frame began: counted from 0 by the caller's +20 ms. */
-            now_rest = 1u;
+            /* A frame ended: the new one counts from 0. */
+            t += SERVO_FRAME_US;
+            snap_ms += FRAME_MS;
             f = 0u;
         } else {
             f += timer_cur_top;
         }
     }
-    t = (uint16_t)(((uint16_t)hi << 8) | lo);
-    return (uint16_t)(f + t);
-}
-
-uint32_t clock_micros(void)
-{
-    uint32_t t;
-    uint16_t f;
-    INTCON &= (uint8_t)~INTCON_GIE_MASK;
-    t = timer_us;
-    f = frame_now();
     INTCON |= INTCON_GIE_MASK;
-    if (now_rest) {
-        t += SERVO_FRAME_US;
-    }
+    f += (uint16_t)(((uint16_t)hi << 8) | lo);
+    snap_frame = f;
     return t + f;
 }
 
@@ -196,13 +198,9 @@ uint32_t clock_millis(void)
 {
     uint32_t m;
     uint16_t f;
-    INTCON &= (uint8_t)~INTCON_GIE_MASK;
-    m = timer_ms;
-    f = frame_now();
-    INTCON |= INTCON_GIE_MASK;
-    if (now_rest) {
-        m += FRAME_MS;
-    }
+    (void)clock_micros();
+    m = snap_ms;
+    f = snap_frame;
     /* f is below a frame (20,000 us) plus a few counts. */
     while (f >= US_PER_MS) {
         f -= US_PER_MS;
@@ -215,6 +213,8 @@ void servo_init(void)
 {
     slot_pin[0] = SERVO_NO_PIN;
     slot_pin[1] = SERVO_NO_PIN;
+    slot0_us = 0u;
+    slot1_us = 0u;
 }
 
 static uint8_t find(uint8_t pin)

@@ -10,6 +10,7 @@
 #error "the pin map has more sensors or encoders than an Observation carries"
 #endif
 
+/* The step marker's level (robot_init: sdcc's pic14 start-up clears no RAM). */
 static uint8_t step_level;
 
 static void step_marker(void)
@@ -26,6 +27,7 @@ static const uint8_t actions[ROBOT_ACTION_COUNT][4] = ROBOT_ACTIONS;
 
 void robot_init(void)
 {
+    step_level = 0u;
     (void)pins_set_mode(ROBOT_LEFT_EN_PIN, TETHER_PIN_OUTPUT);
     (void)pins_set_mode(ROBOT_LEFT_DIR_PIN, TETHER_PIN_OUTPUT);
     (void)pins_set_mode(ROBOT_RIGHT_EN_PIN, TETHER_PIN_OUTPUT);
@@ -79,6 +81,7 @@ static const uint8_t actions[ROBOT_ACTION_COUNT][ROBOT_MOTOR_COUNT] = ROBOT_ACTI
 void robot_init(void)
 {
     uint8_t i;
+    step_level = 0u;
     for (i = 0; i < ROBOT_MOTOR_COUNT; i++) {
         (void)pins_write(motor_pins[i], 0u);
         (void)pins_set_mode(motor_pins[i], TETHER_PIN_OUTPUT);
@@ -134,6 +137,7 @@ static uint8_t joint_deg[2];
 void robot_init(void)
 {
     uint8_t j;
+    step_level = 0u;
     for (j = 0; j < 2u; j++) {
         (void)servo_attach(joint_pins[j], ROBOT_SERVO_MIN_US, ROBOT_SERVO_MAX_US);
         joint_deg[j] = ROBOT_ARM_LOW_DEG;

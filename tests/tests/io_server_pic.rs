@@ -1541,3 +1541,69 @@ fn random_requests_and_broken_frames_leave_it_answering() {
     assert_eq!(dev.boots(), 1, "no restart");
     assert_eq!(c[7], 0, "nothing lost to the ring, one request at a time");
 }
+
+#[test]
+fn it_starts_right_whatever_ram_holds_at_power_on() {
+    // sdcc's pic14 start-up copies initial values and clears nothing else: whatever the firmware
+    // needs at zero it must set itself. Power-on RAM is undefined; try two patterns.
+    for pattern in [0xFFu8, 0xA5] {
+        let mut dev = Dev::with_ram(pattern);
+        let boot = dev.wait_frame(HZ).expect("Identity after reset");
+        let env = boot.msg.expect("decodable");
+        assert_eq!(env.seq, 0);
+        expect_identity(&env.body);
+        // No reports were asked for: none come.
+        dev.run(300_000);
+        assert!(dev.inbox.is_empty(), "{pattern:#x}: {:?}", dev.inbox);
+        assert_eq!(
+            &counters(&mut dev)[..10],
+            &[0; 10],
+            "{pattern:#x}: counters start at 0"
+        );
+        // The clock starts at reset, and the step marker toggles from low.
+        let Body::Pong { device_time_us, .. } = dev.request(1, Body::Ping { host_time_us: 0 })
+        else {
+            panic!()
+        };
+        assert!(
+            u64::from(device_time_us) <= dev.cycles(),
+            "{pattern:#x}: {device_time_us} us at {}",
+            dev.cycles()
+        );
+        assert!(
+            !dev.pin(PortName::B, 4),
+            "{pattern:#x}: marker low after reset"
+        );
+        for high in [true, false, true] {
+            assert!(matches!(
+                dev.request(2, Body::Act { action: 3 }),
+                Body::ActDone { .. }
+            ));
+            assert_eq!(
+                dev.pin(PortName::B, 4),
+                high,
+                "{pattern:#x}: the marker toggles"
+            );
+        }
+        let Body::Observation { encoders, .. } = dev.request(3, Body::Observe) else {
+            panic!()
+        };
+        assert_eq!(encoders.as_slice(), &[0, 0], "{pattern:#x}");
+        // A servo's frame runs from a clean state.
+        assert_eq!(
+            dev.request(
+                4,
+                Body::ServoConfig {
+                    pin: 24,
+                    min_pulse_us: 1_000,
+                    max_pulse_us: 2_000
+                }
+            ),
+            Body::Ack
+        );
+        dev.run(25_000);
+        dev.keep_pins = true;
+        dev.run(90_000);
+        assert_servo(&dev.pins, Pin::new(PortName::D, 0), 1_500);
+    }
+}

@@ -97,6 +97,14 @@ impl Pic16f877 {
         self.io.power_on(0);
     }
 
+    /// Sets every general-purpose RAM byte (and the shared area) to `value`. Power-on RAM is undefined
+    /// on the chip, and [`Pic16f877::reset`] clears it; filling it after a reset, before the first
+    /// instruction, shows whether firmware initialises what it uses (sdcc's pic14 start-up clears
+    /// nothing it has no initial value for).
+    pub fn fill_ram(&mut self, value: u8) {
+        self.io.fill_ram(value);
+    }
+
     /// Run until the cycle counter reaches `limit` (an instruction that starts before it finishes past
     /// it), or the watchdog resets the chip, or the core sleeps with nothing to wake it.
     pub fn run_until(&mut self, limit: u64) -> Result<RunStop, EmuError> {

@@ -255,6 +255,11 @@ impl Io {
         self.pcon = PCON_AFTER_POWER_ON;
     }
 
+    /// Sets all of the general-purpose RAM to `value`.
+    pub fn fill_ram(&mut self, value: u8) {
+        self.ram.fill(value);
+    }
+
     /// The general-purpose RAM, indexed by canonical 9-bit address (0x70..0x7F for the shared area).
     pub fn ram(&self) -> &[u8; DATA_SPACE] {
         &self.ram

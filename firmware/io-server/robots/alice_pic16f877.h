@@ -28,7 +28,8 @@
 
 /** Wheel encoders: left RB5, right RB6 (PORTB masks). */
 #define ROBOT_ENCODER_COUNT 2u
-#define ROBOT_ENCODER_MASKS {0x20u, 0x40u}
+#define ROBOT_ENCODER_LEFT_MASK 0x20u
+#define ROBOT_ENCODER_RIGHT_MASK 0x40u
 
 /** Motor pins, in the order of each action's levels. */
 #define ROBOT_MOTOR_PINS {8u, 9u, 10u, 11u}

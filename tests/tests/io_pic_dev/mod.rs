@@ -100,6 +100,13 @@ impl Dev {
         Self::with_world(board, None, symbols)
     }
 
+    /// The bare board after power-on with every RAM byte set to `value` (undefined on a chip).
+    pub fn with_ram(value: u8) -> Self {
+        let (mut board, symbols) = load();
+        board.fill_ram(value);
+        Self::with_world(board, None, symbols)
+    }
+
     /// The board wired to Alice in `maze`, her noise from `seed`, by the PIC's default pin map.
     pub fn with_alice(maze: MazeKind, seed: u64) -> Self {
         let (mut board, symbols) = load();
