@@ -14,8 +14,10 @@
  * pin high.  The interrupt works one interval ahead, as servo.c's does on
  * the ATmega328P: at each match it clears the pin of the interval that
  * ended and sets the one of the interval it prepared before, first thing,
- * so both edges of a pulse come at the same fixed latency after their
- * matches; then it loads CCPR1 and prepares the interval after.
+ * in fixed instructions (the set 4 cycles after the clear; each pulse's
+ * interval is 4 cycles longer than the pulse to make up for it), so a pulse
+ * has its width to the cycle whatever the latency; then it loads CCPR1 and
+ * prepares the interval after.
  *
  * Why CCP compare and software pins rather than CCP's PWM: the PWM runs on
  * TMR2, whose longest period at 4 MHz is 4.1 ms (prescaler 16, PR2 255),
