@@ -426,3 +426,30 @@ fn a_program_memory_read_fills_eedath_eedata_and_ignores_the_next_two_instructio
     assert_eq!((b.register(0x70), b.register(0x71)), (0, 1), "the two instructions after RD are ignored");
     assert_eq!(b.cycles(), 9, "6 instructions, 2 ignored cycles, 1 instruction");
 }
+
+#[test]
+fn pcon_says_power_on_until_the_firmware_sets_por() {
+    // PCON (0x8E) is in bank 1.
+    const PCON: u16 = 0x8E;
+    let mut pic = board(&[bsf(STATUS, RP0), movlw(0x03), movwf(PCON), goto(3)], CONFIG_WDT_OFF);
+    // Register 2-8: POR reads 0 after a power-on reset ("must be set in software").
+    assert_eq!(pic.register(PCON) & 0x02, 0, "POR clear after power-on");
+    pic.run_until(10).expect("runs");
+    assert_eq!(pic.register(PCON) & 0x03, 0x03, "set by the firmware");
+    // `reset` is a power cycle: POR clear again, so firmware can tell a power-on from a restart.
+    pic.reset();
+    assert_eq!(pic.register(PCON) & 0x02, 0, "POR clear after the power cycle");
+}
+
+#[test]
+fn fill_ram_sets_every_general_purpose_byte() {
+    let mut pic = board(&[goto(0)], CONFIG_WDT_OFF);
+    pic.fill_ram(0xA5);
+    for addr in [0x20u16, 0x6F, 0x70, 0x7F, 0xA0, 0xEF, 0x110, 0x16F, 0x190, 0x1EF] {
+        assert_eq!(pic.register(addr), 0xA5, "{addr:#x}");
+    }
+    // The shared area is the same bytes from every bank.
+    assert_eq!(pic.register(0xF0), 0xA5);
+    pic.reset();
+    assert_eq!(pic.register(0x20), 0, "a power cycle clears it again");
+}
