@@ -19,6 +19,7 @@ pub mod env;
 pub mod epuck;
 pub mod frozen_lake;
 pub mod holland_maze;
+pub mod qbot;
 pub mod registry;
 pub mod rig;
 pub mod taxi;
