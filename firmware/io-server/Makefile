@@ -1,7 +1,7 @@
 # firmware/io-server: the io-server program for the ATmega328P.
 #
 #   make                 build io-server-$(ROBOT) (ROBOT=alice by default)
-#   make ROBOT=qbert     the same with robots/qbert.h
+#   make ROBOT=qbert     the same with robots/qbert.h (qbot, qbot9: the quadruped)
 #   make images          build every robot into ../images/atmega328p/
 #                        (io-server-<robot>.elf, .hex, .map), the committed images
 #   make check           rebuild every image into a temporary folder and fail if
@@ -15,7 +15,7 @@
 # without the folder.  See ../images/PROVENANCE.md.
 
 ROBOT  ?= alice
-ROBOTS  = alice qbert
+ROBOTS  = alice qbert qbot qbot9
 
 AVR_CC      ?= avr-gcc
 AVR_OBJCOPY ?= avr-objcopy

@@ -112,6 +112,73 @@ uint8_t robot_act(uint8_t action)
     return TETHER_CODE_NONE;
 }
 
+#elif defined(ROBOT_KIND_QUAD)
+
+static const uint8_t servo_pins[ROBOT_QUAD_CHANNELS] = ROBOT_SERVO_PINS;
+static const int16_t deg0[ROBOT_QUAD_CHANNELS] = ROBOT_QUAD_DEG0;
+static const int8_t step_deg[ROBOT_QUAD_CHANNELS] = ROBOT_QUAD_STEP_DEG;
+/* Grid position of each motor, and the motors the last Act drove against
+ * an end of their range (bit j = motor j). */
+static uint8_t position[ROBOT_QUAD_CHANNELS];
+static uint8_t limit_mask;
+
+static void quad_write(uint8_t j)
+{
+    int16_t deg = (int16_t)(deg0[j] + (int16_t)step_deg[j] * (int16_t)position[j]);
+    (void)servo_write_deg(servo_pins[j], (uint8_t)deg);
+}
+
+void robot_init(void)
+{
+    uint8_t j;
+    for (j = 0; j < ROBOT_QUAD_CHANNELS; j++) {
+        (void)servo_attach(servo_pins[j], ROBOT_SERVO_MIN_US, ROBOT_SERVO_MAX_US);
+        position[j] = (uint8_t)((ROBOT_QUAD_POSITIONS - 1u) / 2u);
+        quad_write(j);
+    }
+    limit_mask = 0;
+    (void)pins_set_mode(ROBOT_STEP_PIN, TETHER_PIN_OUTPUT);
+}
+
+void robot_observe(tether_observation_t *obs)
+{
+    uint8_t j;
+    obs->sensor_count = ROBOT_SENSOR_COUNT;
+    for (j = 0; j < ROBOT_QUAD_CHANNELS; j++) {
+        obs->sensors[j] = position[j];
+    }
+    obs->sensors[ROBOT_QUAD_CHANNELS] = limit_mask;
+    obs->encoder_count = 0;
+    obs->millis = clock_millis();
+}
+
+uint8_t robot_act(uint8_t action)
+{
+    uint8_t j;
+    if (action >= ROBOT_ACTION_COUNT) {
+        return TETHER_CODE_OUT_OF_RANGE;
+    }
+    limit_mask = 0;
+    for (j = 0; j < ROBOT_QUAD_CHANNELS; j++) {
+        /* c = 3b - 2: up one for a 1 bit, down two for a 0. */
+        if ((action >> j) & 1u) {
+            if (position[j] + 1u < ROBOT_QUAD_POSITIONS) {
+                position[j]++;
+            } else {
+                limit_mask |= (uint8_t)(1u << j);
+            }
+        } else if (position[j] >= 2u) {
+            position[j] = (uint8_t)(position[j] - 2u);
+        } else {
+            position[j] = 0;
+            limit_mask |= (uint8_t)(1u << j);
+        }
+        quad_write(j);
+    }
+    step_marker();
+    return TETHER_CODE_NONE;
+}
+
 #else
-#error "the robot header defines neither ROBOT_KIND_WHEELS nor ROBOT_KIND_ARM"
+#error "the robot header defines none of ROBOT_KIND_WHEELS, _ARM, _QUAD"
 #endif
