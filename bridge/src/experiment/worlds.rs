@@ -8,6 +8,7 @@ use tether_emulator::world::crawler::{Conditions, CrawlerEnv};
 use tether_emulator::world::epuck::{EPuckEnv, Speed};
 use tether_emulator::world::frozen_lake::FrozenLake;
 use tether_emulator::world::holland_maze::{HollandMaze, MazeConfig};
+use tether_emulator::world::qbot::{QbotConfig, QbotEnv};
 use tether_emulator::world::taxi::Taxi;
 use tether_emulator::world::{Env, EnvError, Observation, Step};
 
@@ -20,7 +21,16 @@ pub static WORLDS: &[WorldEntry] = &[
     WorldEntry::of::<AliceSpec>(),
     WorldEntry::of::<CrawlerSpec>(),
     WorldEntry::of::<EPuckSpec>(),
+    WorldEntry::of::<QbotConfig>(),
 ];
+
+impl WorldSpec for QbotConfig {
+    const NAME: &'static str = "qbot";
+    const ABOUT: &'static str = "the Qbot quadruped of 002: 16 actions (4 bits, c = 3b - 2), positions = 5 | 9, observation = discrete | sensors, step_s, episode_steps, continuous, limit_penalty, reward_per_m, legs = symmetric | long-front-left, slip_noise";
+    fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
+        Ok(Box::new(QbotEnv::new(*self, seed)?))
+    }
+}
 
 /// `frozen-lake`: Gymnasium's FrozenLake-v1 on the 4x4 map, 100-step limit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

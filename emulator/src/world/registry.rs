@@ -3,10 +3,12 @@
 use super::WiredWorld;
 use super::alice::{AlicePins, AliceWired, Maze, MazeKind};
 use super::crawler::{Conditions, CrawlerWorld, Surface};
+use super::qbot::{Legs, QbotConfig, QbotWired};
 use crate::board::McuKind;
 
 /// The names [`wired_world`] knows, for help texts and error messages.
-pub const WIRED_WORLDS: &[&str] = &["alice-x-maze", "alice-h-maze", "qbert-crawler"];
+pub const WIRED_WORLDS: &[&str] =
+    &["alice-x-maze", "alice-h-maze", "qbert-crawler", "qbot", "qbot9", "qbot9-long-leg"];
 
 /// The world called `name`, wired with its default pin map for `mcu`; `seed` drives its noise.
 /// `None` for a name it does not know (see [`WIRED_WORLDS`]).
@@ -15,6 +17,18 @@ pub fn wired_world(name: &str, mcu: McuKind, seed: u64) -> Option<Box<dyn WiredW
         // The paper's best surface, flat; other conditions are built with `CrawlerWorld::new`.
         let world = CrawlerWorld::new(Conditions::flat(Surface::Linoleum), seed).ok()?;
         return Some(Box::new(world));
+    }
+    // The quadruped behind io-server's qbot (5 positions) or qbot9 image; other settings are built
+    // with `QbotWired::new`.
+    let qbot = |positions, legs| {
+        let config = QbotConfig { positions, legs, ..QbotConfig::default() };
+        QbotWired::new(&config, seed).ok().map(|w| Box::new(w) as Box<dyn WiredWorld>)
+    };
+    match name {
+        "qbot" => return qbot(5, Legs::Symmetric),
+        "qbot9" => return qbot(9, Legs::Symmetric),
+        "qbot9-long-leg" => return qbot(9, Legs::LongFrontLeft),
+        _ => {}
     }
     let kind = name.strip_prefix("alice-").and_then(MazeKind::from_name)?;
     Some(Box::new(AliceWired::new(

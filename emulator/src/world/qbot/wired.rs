@@ -65,6 +65,7 @@ pub fn servo_of_joint(channel: usize, joint_deg: f64) -> f64 {
 /// The Qbot quadruped wired to the qbot pin map.
 #[derive(Debug, Clone)]
 pub struct QbotWired {
+    name: &'static str,
     body: Body,
     physics_s: f64,
     rise: [Option<u64>; CHANNELS],
@@ -75,28 +76,28 @@ pub struct QbotWired {
 }
 
 impl QbotWired {
-    /// The robot of `config` (its legs and footing noise; the rest is the firmware's and the host's),
-    /// joints where the firmware centres them at reset; `seed` drives the footing noise.
+    /// The robot of `config` (its grid, legs and footing noise; the rest is the firmware's and the
+    /// host's), joints where the firmware centres them at reset; `seed` drives the footing noise. The
+    /// grid must be the image's: 5 positions for io-server-qbot, 9 for io-server-qbot9.
     pub fn new(config: &QbotConfig, seed: u64) -> Result<Self, EnvError> {
         config.check()?;
-        Ok(Self::with_legs(
-            config.legs,
-            config.positions,
-            config.slip_noise,
-            seed,
-        ))
-    }
-
-    fn with_legs(legs: Legs, positions: usize, slip_noise: f64, seed: u64) -> Self {
-        let start = Positions::middle(positions).degrees(positions);
-        Self {
-            body: Body::new(legs, start, Rng::new(seed).fork(FOOTING_STREAM), slip_noise),
+        let name = match (config.positions, config.legs) {
+            (9, Legs::Symmetric) => "qbot9",
+            (9, Legs::LongFrontLeft) => "qbot9-long-leg",
+            (_, Legs::LongFrontLeft) => "qbot-long-leg",
+            _ => super::NAME,
+        };
+        let start = Positions::middle(config.positions).degrees(config.positions);
+        let noise = Rng::new(seed).fork(FOOTING_STREAM);
+        Ok(Self {
+            name,
+            body: Body::new(config.legs, start, noise, config.slip_noise),
             physics_s: 0.0,
             rise: [None; CHANNELS],
             held_us: [None; CHANNELS],
             bad_pulses: 0,
             steps: 0,
-        }
+        })
     }
 
     /// Where the LED on the robot's back is (metres along and across the rig) and its heading.
@@ -160,8 +161,9 @@ impl QbotWired {
 }
 
 impl WiredWorld for QbotWired {
+    /// `qbot` (5 positions), `qbot9`, `qbot9-long-leg` (the sixth experiment) or `qbot-long-leg`.
     fn name(&self) -> &'static str {
-        super::NAME
+        self.name
     }
     fn tick_seconds(&self) -> f64 {
         TICK_S
@@ -205,5 +207,71 @@ impl WiredWorld for QbotWired {
     }
     fn as_any_mut(&mut self) -> Option<&mut dyn Any> {
         Some(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::avr::Atmega328p;
+
+    const HZ: f64 = 16e6;
+
+    /// One 20 ms servo frame from `start_s`: each channel's pulse after the last, as servo.c sequences
+    /// them, plus a 50 us glitch that is no command.
+    fn frame(start_s: f64, widths_us: &[f64; CHANNELS]) -> Vec<PinEdge> {
+        let mut at = (start_s * HZ) as u64;
+        let mut edges = Vec::new();
+        for (pin, w) in SERVO_PINS.iter().zip(widths_us) {
+            edges.push(PinEdge { cycle: at, pin: *pin, high: true });
+            at += (w * 16.0) as u64;
+            edges.push(PinEdge { cycle: at, pin: *pin, high: false });
+        }
+        edges.push(PinEdge { cycle: at + 100, pin: SERVO_PINS[0], high: true });
+        edges.push(PinEdge { cycle: at + 100 + 800, pin: SERVO_PINS[0], high: false });
+        edges
+    }
+
+    fn width_of(channel: usize, joint_deg: f64) -> f64 {
+        SERVO_MIN_US + (SERVO_MAX_US - SERVO_MIN_US) * servo_of_joint(channel, joint_deg) / 180.0
+    }
+
+    #[test]
+    fn pulse_widths_set_the_joints_which_slew_there_at_the_servo_speed() {
+        let mut board = Atmega328p::new();
+        let config = QbotConfig { slip_noise: 0.0, ..QbotConfig::default() };
+        let mut world = QbotWired::new(&config, 1).unwrap();
+        world.attach(&mut board).unwrap();
+        assert_eq!(world.body().angles(), [0.0, 0.0, 24.0, -24.0], "centred at reset");
+        let want = [-24.0, 12.0, 44.0, -14.0];
+        let widths: [f64; CHANNELS] = std::array::from_fn(|c| width_of(c, want[c]));
+        let mut t = 0.0;
+        let mut first_move = None;
+        for k in 0..10 {
+            let edges = frame(t, &widths);
+            let end = t + 0.02;
+            let mut pending = Some(edges);
+            while t < end - 1e-12 {
+                t += TICK_S;
+                let e = pending.take().unwrap_or_default();
+                world.tick(&mut board, t, &e).unwrap();
+            }
+            if first_move.is_none() && world.body().angles() != [0.0, 0.0, 24.0, -24.0] {
+                first_move = Some(k);
+            }
+            if k == 1 {
+                // After 40 ms, 15 degrees at 375 degrees a second: the 24 degree move is not done.
+                assert!(world.body().angles()[0] > -24.0 + 1.0, "{:?}", world.body().angles());
+            }
+        }
+        assert_eq!(first_move, Some(0));
+        for (got, w) in world.body().angles().iter().zip(want) {
+            assert!((got - w).abs() < 0.01, "{:?} vs {want:?}", world.body().angles());
+        }
+        assert_eq!(world.bad_pulses(), 10, "the glitches");
+        // The hind-right servo is mirrored: joint +12 is servo 78 degrees, a 1367 us pulse.
+        assert!((world.pulses_us()[1].unwrap() - 1366.666).abs() < 0.1, "{:?}", world.pulses_us());
+        // Moving the legs moved the body (the hind feet swept back while the front folded forward).
+        assert!(world.pose().x.abs() > 1e-4, "{:?}", world.pose());
     }
 }
