@@ -2,7 +2,7 @@
 //! that the loaded feet push along.
 
 use super::contact::{self, MAX_CONTACTS};
-use super::geometry::{self, CHANNELS, CHEST_REACH_M, CHEST_X_M, FEET, Legs, Point};
+use super::geometry::{self, CHANNELS, CHEST_REACH_M, CHEST_X_M, FEET, HALF_WIDTH_M, Legs, Point};
 use crate::rng::Rng;
 
 /// Servo speed, degrees a second: the MG995's 0.16 s per 60 degrees at 6 V.
@@ -44,6 +44,8 @@ pub struct Body {
     slip_noise: f64,
     /// Solves in which no set of contacts held the body (the last loads were kept).
     tips: u64,
+    /// Metres moved forward in the body's own frame, whatever its heading.
+    odometer: f64,
 }
 
 impl Body {
@@ -59,6 +61,7 @@ impl Body {
             noise,
             slip_noise: slip_noise.max(0.0),
             tips: 0,
+            odometer: 0.0,
         };
         body.loads = body
             .solve(&deg)
@@ -99,6 +102,12 @@ impl Body {
     /// Share of the weight on the hind-left, hind-right, front-left and front-right feet and the chest.
     pub fn loads(&self) -> &[f64] {
         &self.loads
+    }
+
+    /// Metres the body has moved forward along its own heading since it was built (turns do not
+    /// count against it, unlike the camera's displacement along the rig).
+    pub fn odometer(&self) -> f64 {
+        self.odometer
     }
 
     /// Physics steps in which no set of contacts could hold the body.
@@ -142,11 +151,10 @@ impl Body {
         let (dx, dy, dturn) = self.glide(&pts, &slide);
         let (dx, dy, dturn) = if self.slip_noise > 0.0 {
             let k = 1.0 + self.slip_noise * self.noise.normal();
-            (
-                dx * k,
-                dy * k,
-                dturn * k + self.slip_noise * 0.1 * dturn.abs().max(1e-4) * self.noise.normal(),
-            )
+            // One side slips more than the other: a turn of the same relative size over the
+            // distance moved, across the width of the feet.
+            let skew = self.slip_noise * dx.hypot(dy) / HALF_WIDTH_M * self.noise.normal();
+            (dx * k, dy * k, dturn * k + skew)
         } else {
             (dx, dy, dturn)
         };
@@ -155,6 +163,7 @@ impl Body {
         self.pose.x += c * dx - s * dy;
         self.pose.y += s * dx + c * dy;
         self.pose.heading += dturn;
+        self.odometer += dx;
     }
 
     fn points(&self, feet: &[Point; FEET]) -> Vec<Point> {

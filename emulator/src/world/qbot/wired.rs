@@ -223,12 +223,28 @@ mod tests {
         let mut at = (start_s * HZ) as u64;
         let mut edges = Vec::new();
         for (pin, w) in SERVO_PINS.iter().zip(widths_us) {
-            edges.push(PinEdge { cycle: at, pin: *pin, high: true });
+            edges.push(PinEdge {
+                cycle: at,
+                pin: *pin,
+                high: true,
+            });
             at += (w * 16.0) as u64;
-            edges.push(PinEdge { cycle: at, pin: *pin, high: false });
+            edges.push(PinEdge {
+                cycle: at,
+                pin: *pin,
+                high: false,
+            });
         }
-        edges.push(PinEdge { cycle: at + 100, pin: SERVO_PINS[0], high: true });
-        edges.push(PinEdge { cycle: at + 100 + 800, pin: SERVO_PINS[0], high: false });
+        edges.push(PinEdge {
+            cycle: at + 100,
+            pin: SERVO_PINS[0],
+            high: true,
+        });
+        edges.push(PinEdge {
+            cycle: at + 100 + 800,
+            pin: SERVO_PINS[0],
+            high: false,
+        });
         edges
     }
 
@@ -239,10 +255,17 @@ mod tests {
     #[test]
     fn pulse_widths_set_the_joints_which_slew_there_at_the_servo_speed() {
         let mut board = Atmega328p::new();
-        let config = QbotConfig { slip_noise: 0.0, ..QbotConfig::default() };
+        let config = QbotConfig {
+            slip_noise: 0.0,
+            ..QbotConfig::default()
+        };
         let mut world = QbotWired::new(&config, 1).unwrap();
         world.attach(&mut board).unwrap();
-        assert_eq!(world.body().angles(), [0.0, 0.0, 24.0, -24.0], "centred at reset");
+        assert_eq!(
+            world.body().angles(),
+            [0.0, 0.0, 24.0, -24.0],
+            "centred at reset"
+        );
         let want = [-24.0, 12.0, 44.0, -14.0];
         let widths: [f64; CHANNELS] = std::array::from_fn(|c| width_of(c, want[c]));
         let mut t = 0.0;
@@ -261,16 +284,28 @@ mod tests {
             }
             if k == 1 {
                 // After 40 ms, 15 degrees at 375 degrees a second: the 24 degree move is not done.
-                assert!(world.body().angles()[0] > -24.0 + 1.0, "{:?}", world.body().angles());
+                assert!(
+                    world.body().angles()[0] > -24.0 + 1.0,
+                    "{:?}",
+                    world.body().angles()
+                );
             }
         }
         assert_eq!(first_move, Some(0));
         for (got, w) in world.body().angles().iter().zip(want) {
-            assert!((got - w).abs() < 0.01, "{:?} vs {want:?}", world.body().angles());
+            assert!(
+                (got - w).abs() < 0.01,
+                "{:?} vs {want:?}",
+                world.body().angles()
+            );
         }
         assert_eq!(world.bad_pulses(), 10, "the glitches");
         // The hind-right servo is mirrored: joint +12 is servo 78 degrees, a 1367 us pulse.
-        assert!((world.pulses_us()[1].unwrap() - 1366.666).abs() < 0.1, "{:?}", world.pulses_us());
+        assert!(
+            (world.pulses_us()[1].unwrap() - 1366.666).abs() < 0.1,
+            "{:?}",
+            world.pulses_us()
+        );
         // Moving the legs moved the body (the hind feet swept back while the front folded forward).
         assert!(world.pose().x.abs() > 1e-4, "{:?}", world.pose());
     }
