@@ -3,6 +3,7 @@
 //! range-limit penalty.
 
 use super::body::{Body, PHYSICS_DT_S, Pose};
+use super::camera::LaggedCamera;
 use super::task::{ACTIONS, ObservationKind, Positions, QbotConfig};
 use crate::rng::Rng;
 use crate::world::env::{Env, EnvError, Observation, Step};
@@ -20,6 +21,9 @@ pub struct QbotEnv {
     started: bool,
     /// Motors driven against a range limit, over the whole run.
     limit_hits: u64,
+    /// Emulated time since the world was built, s.
+    now_s: f64,
+    camera: LaggedCamera,
 }
 
 impl QbotEnv {
@@ -40,6 +44,8 @@ impl QbotEnv {
             steps: 0,
             started: false,
             limit_hits: 0,
+            now_s: 0.0,
+            camera: LaggedCamera::new(config.camera_lag_s),
         })
     }
 
@@ -84,13 +90,23 @@ impl QbotEnv {
 
     /// Run the physics for `seconds` (it rests once the servos have arrived).
     fn settle(&mut self, seconds: f64) {
+        let end = self.now_s + seconds;
         let n = (seconds / PHYSICS_DT_S).round() as u64;
-        for _ in 0..n {
+        for i in 1..=n {
             if !self.body.moving() {
                 break;
             }
             self.body.step(PHYSICS_DT_S);
+            self.camera
+                .record(self.now_s + i as f64 * PHYSICS_DT_S, self.body.pose().x);
         }
+        self.now_s = end;
+        self.camera.record(end, self.body.pose().x);
+    }
+
+    /// Where the camera shows the LED along the rig now (the pose `camera_lag_s` ago), m.
+    pub fn camera_x(&self) -> f64 {
+        self.camera.seen(self.now_s)
     }
 }
 
@@ -119,6 +135,7 @@ impl Env for QbotEnv {
             }
             self.settle(1.0);
             self.body.place_at_start();
+            self.camera.restart(self.now_s, 0.0);
         }
         self.started = true;
         self.observe()
@@ -132,7 +149,7 @@ impl Env for QbotEnv {
                 count: ACTIONS,
             });
         };
-        let before = self.body.pose().x;
+        let before = self.camera_x();
         self.positions = next;
         for (c, d) in next.degrees(n).iter().enumerate() {
             self.body.command(c, *d);
@@ -140,7 +157,7 @@ impl Env for QbotEnv {
         self.settle(self.config.step_s);
         self.steps += 1;
         self.limit_hits += u64::from(hits);
-        let moved = self.body.pose().x - before;
+        let moved = self.camera_x() - before;
         let reward = moved * self.config.reward_per_m - self.config.limit_penalty * f64::from(hits);
         Ok(Step {
             observation: self.observe(),

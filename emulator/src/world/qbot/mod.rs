@@ -29,6 +29,9 @@
 //!   single leg paddling, whatever its rhythm, goes nowhere. Progress needs a loop in the joint space
 //!   of two or more motors: the front pair lifting, swinging, lowering and pushing, or the hind legs
 //!   trading the load between diagonals while they sweep.
+//! * **Camera**: the reward is the LED's displacement along the rig as the camera shows it, which
+//!   may lag the robot (`camera_lag_s`, [`camera`]): with a lag longer than the step, a step is paid
+//!   for the motion of the one before.
 //! * **Heading**: unequal pushes on the left and right turn the body; the reward counts the LED's
 //!   motion along the rig, so a robot that turns away earns less, as the thesis' camera saw it.
 //! * **Noise**: each physics step's motion is scaled by `1 + slip_noise * N(0, 1)` from the world's
@@ -40,6 +43,7 @@
 //! pin map ([`QbotWired`]), where the servo targets are the pulse widths the firmware makes.
 
 pub mod body;
+pub mod camera;
 pub mod contact;
 pub mod direct;
 pub mod geometry;

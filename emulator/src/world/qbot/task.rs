@@ -58,6 +58,9 @@ pub struct QbotConfig {
     pub legs: Legs,
     /// Relative noise of the footing: each motion's push varies by this standard deviation.
     pub slip_noise: f64,
+    /// How late the camera shows the LED, s (0: at once). The thesis' image processing lagged more
+    /// than its 0.25 s step, so part of a step's reward was the step before's motion.
+    pub camera_lag_s: f64,
 }
 
 impl Default for QbotConfig {
@@ -72,6 +75,7 @@ impl Default for QbotConfig {
             reward_per_m: POINTS_PER_M,
             legs: Legs::Symmetric,
             slip_noise: 0.05,
+            camera_lag_s: 0.0,
         }
     }
 }
@@ -107,6 +111,9 @@ impl QbotConfig {
             if !v.is_finite() {
                 return bad(format!("{name} {v} is not a number"));
             }
+        }
+        if !(self.camera_lag_s.is_finite() && (0.0..=10.0).contains(&self.camera_lag_s)) {
+            return bad(format!("camera_lag_s {}: use 0..=10 s", self.camera_lag_s));
         }
         if !(self.slip_noise.is_finite() && (0.0..=0.5).contains(&self.slip_noise)) {
             return bad(format!("slip_noise {}: use 0..=0.5", self.slip_noise));

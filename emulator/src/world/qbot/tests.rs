@@ -236,3 +236,46 @@ fn a_seed_gives_the_same_run_another_seed_another_and_rewards_are_camera_points(
     assert_eq!(cont.pose().x, x);
     assert_eq!(cont.state_count(), None);
 }
+
+#[test]
+fn a_lagging_camera_pays_each_step_for_the_motion_before_it() {
+    let config = QbotConfig {
+        step_s: 0.25,
+        camera_lag_s: 0.3,
+        slip_noise: 0.0,
+        ..QbotConfig::default()
+    };
+    let mut lagged = QbotEnv::new(config, 1).unwrap();
+    let mut prompt = QbotEnv::new(
+        QbotConfig {
+            camera_lag_s: 0.0,
+            ..config
+        },
+        1,
+    )
+    .unwrap();
+    lagged.reset();
+    prompt.reset();
+    let (mut paid_lagged, mut paid_prompt) = (Vec::new(), Vec::new());
+    for t in 0..30 {
+        paid_lagged.push(lagged.step(gait_action(t, &GAIT)).unwrap().reward);
+        paid_prompt.push(prompt.step(gait_action(t, &GAIT)).unwrap().reward);
+    }
+    assert_eq!(
+        lagged.pose(),
+        prompt.pose(),
+        "the lag changes what is paid, not how it walks"
+    );
+    assert_eq!(paid_lagged[0], 0.0, "nothing seen yet");
+    // The robot moves in the first ~60 ms of a step and rests after: 0.3 s late, step t is paid
+    // (nearly all of) step t - 1's motion.
+    for t in 2..30 {
+        assert!(
+            (paid_lagged[t] - paid_prompt[t - 1]).abs() < 0.05 * paid_prompt[t - 1].abs() + 0.01,
+            "{t}: {paid_lagged:?} {paid_prompt:?}"
+        );
+    }
+    assert!(
+        (lagged.camera_x() - (lagged.pose().x - paid_prompt[29] / task::POINTS_PER_M)).abs() < 1e-3
+    );
+}
