@@ -192,14 +192,19 @@ fn nine_bins_at_a_quarter_second_leave_q_lite_far_behind_in_half_an_hour() {
 #[test]
 #[ignore = "the survey behind docs/REPRODUCTION.md's Qbot table (about a minute in release)"]
 fn survey() {
-    let settings: [(&str, QbotConfig); 6] = [
+    let quarter = QbotConfig {
+        step_s: 0.25,
+        episode_steps: 240,
+        ..first()
+    };
+    let settings: [(&str, QbotConfig); 8] = [
         ("1st: 5 bins, 0.5 s, episodic", first()),
+        ("5 bins, 0.25 s, episodic", quarter),
         (
-            "5 bins, 0.25 s, episodic",
+            "5 bins, 0.25 s, episodic, camera lag 0.3 s",
             QbotConfig {
-                step_s: 0.25,
-                episode_steps: 240,
-                ..first()
+                camera_lag_s: 0.3,
+                ..quarter
             },
         ),
         (
@@ -210,6 +215,13 @@ fn survey() {
             },
         ),
         ("5th: 9 bins, 0.25 s, continuous, penalty", fifth()),
+        (
+            "5th + camera lag 0.3 s",
+            QbotConfig {
+                camera_lag_s: 0.3,
+                ..fifth()
+            },
+        ),
         (
             "5 bins, 0.25 s, continuous, penalty",
             QbotConfig {
