@@ -31,6 +31,25 @@ pub struct Pose {
     pub heading: f64,
 }
 
+/// What a [`Body`] carries from one moment to the next, for a checkpoint.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BodyState {
+    /// Joint angles, degrees.
+    pub angle: [f64; CHANNELS],
+    /// Servo targets, degrees.
+    pub target: [f64; CHANNELS],
+    /// The pose on the floor.
+    pub pose: Pose,
+    /// The last loads (kept when a solve fails).
+    pub loads: Vec<f64>,
+    /// The footing noise generator's state.
+    pub noise: u64,
+    /// Solves that found no support.
+    pub tips: u64,
+    /// Forward odometer, m.
+    pub odometer: f64,
+}
+
 /// The robot: joints, servo targets, pose, and the noise of its footing.
 #[derive(Debug, Clone)]
 pub struct Body {
@@ -67,6 +86,47 @@ impl Body {
             .solve(&deg)
             .unwrap_or_else(|| vec![0.25, 0.25, 0.25, 0.25, 0.0]);
         body
+    }
+
+    /// Everything that changes as the robot moves, for a checkpoint.
+    pub fn state(&self) -> BodyState {
+        BodyState {
+            angle: self.angle,
+            target: self.target,
+            pose: self.pose,
+            loads: self.loads.clone(),
+            noise: self.noise.state(),
+            tips: self.tips,
+            odometer: self.odometer,
+        }
+    }
+
+    /// Continue from `state` (as [`Body::state`] wrote it); `None` (and no change) for one that
+    /// cannot be this robot's: angles outside the joint ranges, values that are no numbers.
+    pub fn restore(&mut self, state: &BodyState) -> Option<()> {
+        let in_range = |a: &[f64; CHANNELS]| {
+            a.iter()
+                .zip(geometry::JOINT_RANGE_DEG)
+                .all(|(v, (lo, hi))| (lo..=hi).contains(v))
+        };
+        let p = state.pose;
+        let finite = [p.x, p.y, p.heading, state.odometer]
+            .iter()
+            .all(|v| v.is_finite());
+        if !(in_range(&state.angle) && in_range(&state.target) && finite)
+            || state.loads.len() != MAX_CONTACTS
+            || !state.loads.iter().all(|l| l.is_finite())
+        {
+            return None;
+        }
+        self.angle = state.angle;
+        self.target = state.target;
+        self.pose = state.pose;
+        self.loads = state.loads.clone();
+        self.noise = Rng::from_state(state.noise);
+        self.tips = state.tips;
+        self.odometer = state.odometer;
+        Some(())
     }
 
     /// Command a channel's joint to `deg` (clamped into its collision-free range).

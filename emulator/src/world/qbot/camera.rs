@@ -43,6 +43,23 @@ impl LaggedCamera {
         }
     }
 
+    /// The samples kept, oldest first, for a checkpoint.
+    pub fn samples(&self) -> Vec<(f64, f64)> {
+        self.samples.iter().copied().collect()
+    }
+
+    /// Continue from samples [`LaggedCamera::samples`] wrote; `None` (and no change) for samples
+    /// out of time order, too many, or no numbers.
+    pub fn restore(&mut self, samples: &[(f64, f64)]) -> Option<()> {
+        let ordered = samples.windows(2).all(|w| w[0].0 <= w[1].0);
+        let finite = samples.iter().all(|(t, x)| t.is_finite() && x.is_finite());
+        if !(ordered && finite && samples.len() <= MAX_SAMPLES) {
+            return None;
+        }
+        self.samples = samples.iter().copied().collect();
+        Some(())
+    }
+
     /// Where the camera shows the LED at time `t`: its position at `t - lag`, interpolated.
     pub fn seen(&self, t: f64) -> f64 {
         let at = t - self.lag_s;

@@ -2,11 +2,25 @@
 //! one step period, and the reward is the LED's displacement along the rig in camera points, less the
 //! range-limit penalty.
 
-use super::body::{Body, PHYSICS_DT_S, Pose};
+use super::body::{Body, BodyState, PHYSICS_DT_S, Pose};
 use super::camera::LaggedCamera;
 use super::task::{ACTIONS, ObservationKind, Positions, QbotConfig};
 use crate::rng::Rng;
 use crate::world::env::{Env, EnvError, Observation, Step};
+use serde::{Deserialize, Serialize};
+
+/// A checkpoint of the world between episodes: everything a continuous run carries on with.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Saved {
+    world: String,
+    config: QbotConfig,
+    body: BodyState,
+    positions: Positions,
+    started: bool,
+    limit_hits: u64,
+    now_s: f64,
+    camera: Vec<(f64, f64)>,
+}
 
 /// Stream of the world's generator the footing noise draws from (forked off the seed).
 pub const FOOTING_STREAM: u64 = 0x0B07;
@@ -139,6 +153,52 @@ impl Env for QbotEnv {
         }
         self.started = true;
         self.observe()
+    }
+    fn save(&self) -> Option<serde_json::Value> {
+        let saved = Saved {
+            world: super::NAME.into(),
+            config: self.config,
+            body: self.body.state(),
+            positions: self.positions,
+            started: self.started,
+            limit_hits: self.limit_hits,
+            now_s: self.now_s,
+            camera: self.camera.samples(),
+        };
+        serde_json::to_value(saved).ok()
+    }
+    fn load(&mut self, saved: &serde_json::Value) -> Result<(), EnvError> {
+        let bad = |reason: &str| EnvError::BadConfig {
+            env: super::NAME,
+            reason: reason.into(),
+        };
+        let s: Saved = serde_json::from_value(saved.clone())
+            .map_err(|_| bad("the checkpoint is not a qbot world's"))?;
+        if s.world != super::NAME || s.config != self.config {
+            return Err(bad(
+                "the checkpoint is of another world (or of this one with other parameters)",
+            ));
+        }
+        if s.positions.0.iter().any(|&p| p >= self.config.positions) || !s.now_s.is_finite() {
+            return Err(bad(
+                "the checkpoint's motor positions or time are out of range",
+            ));
+        }
+        let mut camera = self.camera.clone();
+        camera
+            .restore(&s.camera)
+            .ok_or_else(|| bad("the checkpoint's camera samples are damaged"))?;
+        let mut body = self.body.clone();
+        body.restore(&s.body)
+            .ok_or_else(|| bad("the checkpoint's body is out of range"))?;
+        self.body = body;
+        self.camera = camera;
+        self.positions = s.positions;
+        self.started = s.started;
+        self.limit_hits = s.limit_hits;
+        self.now_s = s.now_s;
+        self.steps = 0;
+        Ok(())
     }
     fn step(&mut self, action: usize) -> Result<Step, EnvError> {
         let n = self.config.positions;

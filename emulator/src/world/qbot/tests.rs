@@ -279,3 +279,41 @@ fn a_lagging_camera_pays_each_step_for_the_motion_before_it() {
         (lagged.camera_x() - (lagged.pose().x - paid_prompt[29] / task::POINTS_PER_M)).abs() < 1e-3
     );
 }
+
+#[test]
+fn a_checkpoint_between_episodes_continues_a_continuous_run_exactly() {
+    let config = QbotConfig {
+        continuous: true,
+        camera_lag_s: 0.3,
+        step_s: 0.25,
+        ..QbotConfig::default()
+    };
+    let run = |env: &mut QbotEnv, from: usize| -> Vec<f64> {
+        env.reset();
+        (from..from + 50)
+            .map(|t| env.step(gait_action(t, &GAIT)).unwrap().reward)
+            .collect()
+    };
+    let mut whole = QbotEnv::new(config, 7).unwrap();
+    run(&mut whole, 0);
+    let saved = whole.save().unwrap();
+    let second = run(&mut whole, 50);
+    let mut resumed = QbotEnv::new(config, 7).unwrap();
+    resumed.load(&saved).unwrap();
+    assert_eq!(run(&mut resumed, 50), second);
+    assert_eq!(resumed.pose(), whole.pose());
+    // Another configuration's checkpoint, or a damaged one, is refused.
+    let mut other = QbotEnv::new(
+        QbotConfig {
+            positions: 9,
+            ..config
+        },
+        7,
+    )
+    .unwrap();
+    assert!(other.load(&saved).is_err());
+    let mut damaged = saved.clone();
+    damaged["body"]["angle"][0] = serde_json::json!(90.0);
+    assert!(resumed.load(&damaged).is_err());
+    assert!(resumed.load(&serde_json::json!({"world": "qbot"})).is_err());
+}
