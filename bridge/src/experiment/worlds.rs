@@ -26,7 +26,7 @@ pub static WORLDS: &[WorldEntry] = &[
 
 impl WorldSpec for QbotConfig {
     const NAME: &'static str = "qbot";
-    const ABOUT: &'static str = "the Qbot quadruped of 002: 16 actions (4 bits, c = 3b - 2), positions = 5 | 9, observation = discrete | sensors, step_s, episode_steps, continuous, limit_penalty, reward_per_m, legs = symmetric | long-front-left, slip_noise";
+    const ABOUT: &'static str = "the Qbot quadruped of 002: 16 actions (4 bits, c = 3b - 2), positions = 5 | 9, observation = discrete | sensors, step_s, episode_steps, continuous, limit_penalty, reward_per_m, legs = symmetric | long-front-left, slip_noise, camera_lag_s";
     fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
         Ok(Box::new(QbotEnv::new(*self, seed)?))
     }
