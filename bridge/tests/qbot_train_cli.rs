@@ -128,3 +128,44 @@ fn the_qlite_experiment_learns_a_gait_and_a_continuous_run_resumes_exactly() {
     }
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// The same experiment through the firmware (`world.name = qbot-wired`: io-server-qbot on the
+/// emulated ATmega328P, the servos driven by its pulses) learns the same gait to within a few percent.
+#[test]
+fn through_the_firmware_the_experiment_learns_what_the_direct_world_learns() {
+    let root = scratch("wired");
+    let (direct, wired) = (root.join("direct"), root.join("wired"));
+    ok(&tether(&[
+        "train",
+        QBOT,
+        "-q",
+        "--out",
+        direct.to_str().unwrap(),
+        "--set",
+        "log.plots=false",
+    ]));
+    let args = [
+        "train",
+        QBOT,
+        "-q",
+        "--out",
+        wired.to_str().unwrap(),
+        "--set",
+        "log.plots=false",
+    ];
+    ok(&tether(
+        &[&args[..], &["--set", "world.name=qbot-wired"]].concat(),
+    ));
+    let (d, w) = (summary(&direct), summary(&wired));
+    assert_eq!(w["world"], "qbot-wired");
+    let (de, we) = (
+        d["eval"]["mean_return"].as_f64().unwrap(),
+        w["eval"]["mean_return"].as_f64().unwrap(),
+    );
+    // 56.0 and 54.5 camera points for seed 1 (0.14 m a minute).
+    assert!(
+        we > 40.0 && (we - de).abs() < 0.15 * de,
+        "wired {we}, direct {de}"
+    );
+    let _ = std::fs::remove_dir_all(&root);
+}

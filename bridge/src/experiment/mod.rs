@@ -86,6 +86,7 @@ pub mod monitor;
 pub mod on_device;
 pub mod overrides;
 pub mod plot;
+pub mod qbot_wired;
 pub mod registry;
 pub mod rundir;
 pub mod source;

@@ -22,6 +22,7 @@ pub static WORLDS: &[WorldEntry] = &[
     WorldEntry::of::<CrawlerSpec>(),
     WorldEntry::of::<EPuckSpec>(),
     WorldEntry::of::<QbotConfig>(),
+    WorldEntry::of::<super::qbot_wired::QbotWiredSpec>(),
 ];
 
 impl WorldSpec for QbotConfig {

@@ -99,6 +99,14 @@ pub enum EnvError {
         /// The world.
         env: &'static str,
     },
+    /// The device behind a world (an emulated board over its link) failed to answer as it should.
+    #[error("{env}: the device failed: {reason}")]
+    Device {
+        /// The world.
+        env: &'static str,
+        /// What went wrong.
+        reason: String,
+    },
     /// A world configuration that cannot be built.
     #[error("{env}: {reason}")]
     BadConfig {

@@ -157,6 +157,40 @@ impl Positions {
         Some((Self(next), hits))
     }
 
+    /// The shortest action sequence that takes the motors from here to `goal` (each motor moves
+    /// every step, so one that arrives early waits by going up, up, down two): a breadth-first search
+    /// over the grid, at most `positions^4` states. Empty when already there.
+    pub fn path_to(self, goal: Positions, positions: usize) -> Vec<usize> {
+        let n = positions.pow(CHANNELS as u32);
+        let index = |p: &Positions| p.index(positions);
+        let mut came: Vec<Option<(usize, usize)>> = vec![None; n];
+        let mut queue = std::collections::VecDeque::from([self]);
+        let start = index(&self);
+        came[start] = Some((start, 0));
+        while let Some(p) = queue.pop_front() {
+            if p == goal {
+                break;
+            }
+            for a in 0..ACTIONS {
+                let Some((q, _)) = p.apply(a, positions) else { continue };
+                let i = index(&q);
+                if came[i].is_none() {
+                    came[i] = Some((index(&p), a));
+                    queue.push_back(q);
+                }
+            }
+        }
+        let mut path = Vec::new();
+        let mut at = index(&goal);
+        while at != start {
+            let Some((prev, a)) = came[at] else { return Vec::new() };
+            path.push(a);
+            at = prev;
+        }
+        path.reverse();
+        path
+    }
+
     /// The state index `sum_j p_j * positions^j`.
     pub fn index(&self, positions: usize) -> usize {
         self.0.iter().rev().fold(0, |acc, &p| acc * positions + p)
@@ -206,6 +240,12 @@ mod tests {
             "0 and 2 pushed above 4"
         );
         assert!(p.apply(16, 5).is_none());
+        // Back to the middle from a corner, through the grid's moves.
+        let path = Positions([4, 1, 4, 1]).path_to(Positions::middle(5), 5);
+        let end = path.iter().fold(Positions([4, 1, 4, 1]), |p, &a| p.apply(a, 5).unwrap().0);
+        assert_eq!(end, Positions::middle(5));
+        assert!(path.len() <= 4, "{path:?}");
+        assert!(mid.path_to(mid, 5).is_empty());
         assert_eq!(
             Positions([1, 2, 3, 4]).index(5),
             1 + 2 * 5 + 3 * 25 + 4 * 125
