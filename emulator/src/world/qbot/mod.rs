@@ -40,7 +40,11 @@
 //!   further forward: the body rolls and pitches onto it and the loads shift, but a gait still walks.
 //!
 //! The world runs directly ([`QbotEnv`]) or behind the emulated ATmega328P running io-server's qbot
-//! pin map ([`QbotWired`]), where the servo targets are the pulse widths the firmware makes.
+//! pin map ([`QbotWired`]), where the servo targets are the pulse widths the firmware makes (the
+//! bridge's `qbot-wired` experiment world drives that board over the protocol).
+//!
+//! A camera renderer is fed from [`QbotEnv::pose`] / [`QbotWired::pose`]: the LED's x along the rig
+//! (the camera's horizontal axis), y across it, in metres, and the heading.
 
 pub mod body;
 pub mod camera;
