@@ -303,6 +303,19 @@ impl Atmega328p {
         self.watchdog_resets
     }
 
+    /// Arms the stray-write watch ([`crate::budget::stray`]): from now on, every store to a data address
+    /// at or above `floor` (the end of the globals, `__heap_start`) and below SP is counted. Arm it after
+    /// the start-up code has painted the stack; the counts so far are cleared.
+    pub fn watch_stray_writes(&mut self, floor: u16) {
+        self.cpu.stray_floor = floor;
+        self.cpu.stray = crate::budget::StrayWrites::default();
+    }
+
+    /// What the stray-write watch has seen since it was armed.
+    pub fn stray_writes(&self) -> crate::budget::StrayWrites {
+        self.cpu.stray
+    }
+
     // ----- UART ---------------------------------------------------------------------------------------
 
     /// Drain the bytes the firmware transmitted, each with the cycle its stop bit ended.

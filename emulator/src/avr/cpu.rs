@@ -105,6 +105,11 @@ pub struct Cpu {
     /// Of `cycles`, how many polling-loop skipping ([`crate::avr::idle`]) jumped over instead of
     /// running: what the skip saved, for reports and tests. Never reset by a reset.
     pub skipped_cycles: u64,
+    /// The lowest data address a store below SP counts as stray from ([`crate::budget::stray`]);
+    /// `u16::MAX` while the watch is off. Kept across resets.
+    pub stray_floor: u16,
+    /// Stray stores seen since the watch was armed.
+    pub stray: crate::budget::StrayWrites,
     /// Flash contents, 32 KB, erased bytes 0xFF. Fixed-size so indexing needs no length load.
     pub(crate) flash: Box<[u8; FLASH_BYTES]>,
     /// `decode` of every flash word (entry `i` decodes word `i` with word `i + 1` as its second word).
@@ -143,6 +148,8 @@ impl Cpu {
             irq_delay: false,
             pending_vector: 0,
             skipped_cycles: 0,
+            stray_floor: u16::MAX,
+            stray: crate::budget::StrayWrites::default(),
             flash: Box::new([ERASED; FLASH_BYTES]),
             decoded: Box::new([Instr::Nop; FLASH_WORDS]),
         };
@@ -352,11 +359,23 @@ impl Cpu {
                 self.sreg = value;
                 self.irq_delay = false;
             }
-            _ => bus
-                .write(addr, value, cycle)
-                .map_err(|_| CoreError::DataOutOfRange { pc: self.pc_bytes(), addr })?,
+            _ => {
+                // Free SRAM between the globals and the stack belongs to nobody (PUSH stores at SP itself).
+                if addr >= self.stray_floor && addr < self.sp {
+                    self.note_stray(addr, cycle);
+                }
+                bus.write(addr, value, cycle)
+                    .map_err(|_| CoreError::DataOutOfRange { pc: self.pc_bytes(), addr })?
+            }
         }
         Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn note_stray(&mut self, addr: u16, cycle: u64) {
+        let write = crate::budget::StrayWrite { addr, pc: Some(self.pc_bytes()), cycle, sp: Some(self.sp) };
+        self.stray.note(write);
     }
 
     /// PUSH: store at SP, then SP - 1.

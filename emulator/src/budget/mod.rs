@@ -5,6 +5,8 @@
 //! - [`runtime`]: from running the image in the emulator, peak stack, step times, CPU load, UART and
 //!   EEPROM use.
 //! - [`limits`]: CI limits (`--max-flash 90%`) and what is over them.
+//! - [`stray`]: stores outside the program's data (below SP on the AVR, unallocated registers on the PIC),
+//!   counted by the emulator as they happen.
 
 pub mod limits;
 pub mod mcu;
@@ -13,6 +15,7 @@ pub mod pic_runtime;
 pub mod planner;
 pub mod runtime;
 pub mod static_report;
+pub mod stray;
 
 pub use limits::{Overage, Percent, Resource};
 pub use mcu::{MemoryMap, Mcu, RamRegion};
@@ -20,6 +23,7 @@ pub use pic_report::PicReport;
 pub use planner::{Cell, Plan, Shape};
 pub use runtime::{RunConfig, RunReport};
 pub use static_report::{StaticReport, Usage};
+pub use stray::{StrayWrite, StrayWrites};
 
 /// Why a budget could not be computed.
 #[derive(Debug, thiserror::Error)]

@@ -157,7 +157,7 @@ fn banks_contain(regions: &[super::mcu::RamRegion], address: u32) -> bool {
 }
 
 /// The rows of the map's "Section Info" table: `NAME TYPE 0xADDRESS LOCATION 0xSIZE`.
-fn parse_sections(map: &str) -> Vec<MapSection> {
+pub(super) fn parse_sections(map: &str) -> Vec<MapSection> {
     let mut out = Vec::new();
     let mut lines = map.lines().skip_while(|l| !l.contains("Section Info"));
     for line in lines.by_ref().skip(1) {

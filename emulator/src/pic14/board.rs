@@ -198,6 +198,18 @@ impl Pic16f877 {
         self.watchdog_resets
     }
 
+    /// Arms the stray-write watch ([`crate::budget::stray`]): a store to any general-purpose register
+    /// outside `allocated` (`(start, bytes)` of the map's data sections,
+    /// [`crate::budget::stray::allocated_data`]) is counted from now on.
+    pub fn watch_stray_writes(&mut self, allocated: &[(u16, u16)]) {
+        self.io.watch_stray_writes(allocated);
+    }
+
+    /// What the stray-write watch has seen since it was armed.
+    pub fn stray_writes(&self) -> crate::budget::StrayWrites {
+        self.io.stray_writes()
+    }
+
     /// A register as the firmware would read it now (9-bit data address; INDF reads 0), without side
     /// effects.
     pub fn register(&self, addr: u16) -> u8 {

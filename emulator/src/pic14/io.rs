@@ -159,6 +159,11 @@ pub struct Io {
     /// TMR0's count when SLEEP stopped it.
     timer0_frozen: u8,
     watchdog_fired: bool,
+    /// GPRs (by canonical address) that no section of the program allocates: a store to one is a stray
+    /// write ([`crate::budget::stray`]). All false while the watch is off.
+    unowned: Box<[bool; DATA_SPACE]>,
+    /// Stray stores seen since the watch was armed.
+    stray: crate::budget::StrayWrites,
 }
 
 impl Io {
@@ -196,6 +201,8 @@ impl Io {
             asleep: false,
             timer0_frozen: 0,
             watchdog_fired: false,
+            unowned: Box::new([false; DATA_SPACE]),
+            stray: crate::budget::StrayWrites::default(),
         };
         io.reset_registers(0);
         io
@@ -254,6 +261,47 @@ impl Io {
     /// The general-purpose RAM, indexed by canonical 9-bit address (0x70..0x7F for the shared area).
     pub fn ram(&self) -> &[u8; DATA_SPACE] {
         &self.ram
+    }
+
+    /// Arms the stray-write watch: every general-purpose register outside `allocated` (`(start, bytes)`
+    /// ranges of 9-bit data addresses, as [`crate::budget::stray::allocated_data`] reads them from the
+    /// map; mirrors resolve to the same register) is watched, and a store to one is counted. The counts
+    /// so far are cleared. An empty `allocated` watches every GPR.
+    pub fn watch_stray_writes(&mut self, allocated: &[(u16, u16)]) {
+        for (slot, &c) in self.unowned.iter_mut().zip(self.map.iter()) {
+            *slot = c & GPR != 0;
+        }
+        let mut owned = [false; DATA_SPACE];
+        for &(start, bytes) in allocated {
+            for a in start..start.saturating_add(bytes) {
+                let c = self.map[usize::from(a) % DATA_SPACE];
+                if c & GPR != 0 {
+                    owned[usize::from(c & !GPR)] = true;
+                }
+            }
+        }
+        for (a, &c) in self.map.iter().enumerate() {
+            if c & GPR != 0 && owned[usize::from(c & !GPR)] {
+                self.unowned[a] = false;
+            }
+        }
+        self.stray = crate::budget::StrayWrites::default();
+    }
+
+    /// Turns the stray-write watch off (the counts stay).
+    pub fn unwatch_stray_writes(&mut self) {
+        self.unowned.fill(false);
+    }
+
+    /// What the stray-write watch has seen since it was armed.
+    pub fn stray_writes(&self) -> crate::budget::StrayWrites {
+        self.stray
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn note_stray(&mut self, addr: u16, cycle: u64) {
+        self.stray.note(crate::budget::StrayWrite { addr, pc: None, cycle, sp: None });
     }
 
     /// Reads a register as the firmware would at `cycle`, without side effects (RCREG is not popped).
@@ -604,8 +652,12 @@ impl Bus for Io {
 
     #[inline(always)]
     fn write(&mut self, addr: u16, value: u8, cycle: u64) {
-        let c = self.map[usize::from(addr) % DATA_SPACE];
+        let i = usize::from(addr) % DATA_SPACE;
+        let c = self.map[i];
         if c & GPR != 0 {
+            if self.unowned[i] {
+                self.note_stray(addr, cycle);
+            }
             self.ram[usize::from(c & !GPR)] = value;
             return;
         }
