@@ -37,7 +37,7 @@ HDR = $(wildcard *.h) $(wildcard $(IO)/*.h) $(IO)/robots/qbert.h $(wildcard $(LI
 # UBRR0 207 with U2X0: 16 MHz / (8 * 208) = 9,615 baud (+0.16 %).
 CFLAGS  = -std=c99 -Wall -Wextra -Werror -pedantic -mmcu=atmega328p \
           -DF_CPU=16000000UL -Os -g0 -ffunction-sections -fdata-sections \
-          -DUART_UBRR=207u -DENCODER_QUADRATURE \
+          -DUART_UBRR=207u -DUART_RX_RING=256u -DENCODER_QUADRATURE \
           -I. -I$(IO) -I$(LIB)
 LDFLAGS = -mmcu=atmega328p -Wl,--gc-sections
 

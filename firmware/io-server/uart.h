@@ -11,9 +11,17 @@
 
 #include <stdint.h>
 
-/** Receive ring size: a power of two, 64 bytes = 5.4 ms of input at full
- *  rate, longer than the longest reply the main loop sends meanwhile. */
+/** Receive ring size: a power of two up to 256; 64 bytes = 5.4 ms of input
+ *  at 115200 baud, longer than the longest reply the main loop sends
+ *  meanwhile.  A program at a slower rate whose main loop blocks longer sets
+ *  it higher: crawler-q (9600 baud) builds with 256, as its two table
+ *  reports block for 94 ms, 90 bytes of input, more than 64 hold. */
+#ifndef UART_RX_RING
 #define UART_RX_RING 64u
+#endif
+#if UART_RX_RING > 256u
+#error "UART_RX_RING indexes are uint8_t: at most 256"
+#endif
 
 /** Sets USART0 up and enables its receive interrupt. */
 void uart_init(void);

@@ -195,7 +195,7 @@ tether_err_t tether_decode_rep(const uint8_t *msg, uint8_t len,
 
     tether_rd_init(&r, msg, len);
     out->seq = tether_rd_u8(&r);
-    kind = tether_rd_u32(&r);
+    kind = tether_rd_index(&r);
     if (r.err != TETHER_OK) {
         return r.err;
     }

@@ -67,6 +67,28 @@ uint32_t tether_rd_u32(tether_reader_t *r)
     return 0;
 }
 
+uint32_t tether_rd_index(tether_reader_t *r)
+{
+    uint32_t out = 0;
+    uint8_t i;
+    uint8_t b;
+    for (i = 0; i < VARINT_U32_BYTES; i++) {
+        b = tether_rd_u8(r);
+        if (r->err != TETHER_OK) {
+            return 0;
+        }
+        if ((b & VARINT_MORE) == 0u) {
+            if (i == VARINT_U32_BYTES - 1u && b > VARINT_U32_LAST_MAX) {
+                return UINT32_MAX; /* past u32: as unknown as any large index */
+            }
+            return out | ((uint32_t)b << (7u * i));
+        }
+        out |= (uint32_t)(b & VARINT_BITS) << (7u * i);
+    }
+    rd_fail(r);
+    return 0;
+}
+
 uint16_t tether_rd_u16(tether_reader_t *r)
 {
     /* postcard caps a u16 varint at 3 bytes; the value check below rejects

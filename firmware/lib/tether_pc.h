@@ -56,6 +56,12 @@ uint16_t tether_rd_u16(tether_reader_t *r);
  *  TETHER_ERR_UNDECODABLE past the end, longer than 5 bytes, or a value
  *  above 0xFFFFFFFF. */
 uint32_t tether_rd_u32(tether_reader_t *r);
+/** Reads a message's variant index, as tether-protocol's read_varint: a u32
+ *  varint of up to 5 bytes, where a value past 0xFFFFFFFF reads as
+ *  0xFFFFFFFF (an unknown index like any other large one, not a malformed
+ *  frame).  Error: TETHER_ERR_UNDECODABLE past the end or when a 5th byte
+ *  still says more follow. */
+uint32_t tether_rd_index(tether_reader_t *r);
 /** Reads a zigzag i16.  Errors as tether_rd_u16. */
 int16_t tether_rd_i16(tether_reader_t *r);
 /** Reads a zigzag i32.  Errors as tether_rd_u32. */

@@ -307,6 +307,11 @@ fn unknown_variant_index_is_unknown_message() {
         &raw_frame(&[0x05, 0xff, 0xff, 0xff, 0xff, 0x0f]),
         FrameError::UnknownMessage { index: u32::MAX },
     );
+    // Past u32 too (firmware/lib's tether_rd_index reads it the same way).
+    assert_rejected(
+        &raw_frame(&[0x05, 0xa5, 0xd0, 0xdf, 0x84, 0x50]),
+        FrameError::UnknownMessage { index: u32::MAX },
+    );
 }
 
 #[test]

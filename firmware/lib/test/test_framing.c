@@ -673,6 +673,7 @@ static void test_messages(void)
     static const uint8_t idx_33[] = {0x07, 33};
     static const uint8_t idx_big[] = {0x07, 0x80, 0x01};
     static const uint8_t idx_over[] = {0x07, 0xFF, 0xFF, 0xFF, 0xFF, 0x1F};
+    static const uint8_t idx_endless[] = {0x07, 0x80, 0x80, 0x80, 0x80, 0x80};
     static const uint8_t bad_bool[] = {0x07, TETHER_DIGITAL_WRITE, 13, 2};
     static const uint8_t bad_mode[] = {0x07, TETHER_SET_PIN_MODE, 13, TETHER_PIN_MODE_COUNT};
     static const uint8_t bad_servo[] = {0x07, TETHER_SERVO_WRITE, 9, 2, 90};
@@ -689,7 +690,9 @@ static void test_messages(void)
     CHECK_ERR(frame_of(seq_only, 1), TETHER_ERR_UNDECODABLE, "seq and no body");
     CHECK_ERR(frame_of(idx_33, 2), TETHER_ERR_UNKNOWN, "variant index 33");
     CHECK_ERR(frame_of(idx_big, 3), TETHER_ERR_UNKNOWN, "variant index 128");
-    CHECK_ERR(frame_of(idx_over, 6), TETHER_ERR_UNDECODABLE, "variant index varint overflow");
+    /* Past u32: unknown, as tether-protocol's read_varint saturates it. */
+    CHECK_ERR(frame_of(idx_over, 6), TETHER_ERR_UNKNOWN, "variant index past u32");
+    CHECK_ERR(frame_of(idx_endless, 6), TETHER_ERR_UNDECODABLE, "variant index varint never ends");
     CHECK_ERR(tether_decode_req(idx_33 + 0, 2, &req), TETHER_ERR_UNKNOWN, "decode_req 33");
     {
         static const uint8_t ident[] = {0x07, TETHER_ACK};
