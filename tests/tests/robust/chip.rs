@@ -145,6 +145,14 @@ impl Chip {
         }
     }
 
+    /// The program counter (AVR byte address; PIC word address).
+    pub fn pc(&self) -> u32 {
+        match &self.core {
+            Core::Avr(b) => b.cpu().pc_bytes(),
+            Core::Pic(b) => u32::from(b.cpu().pc),
+        }
+    }
+
     /// Address of a symbol (AVR: data or flash address from the ELF; PIC: map address).
     pub fn symbol(&self, name: &str) -> Option<u32> {
         self.symbols.iter().find(|(n, _)| n == name).map(|(_, a)| *a)

@@ -29,6 +29,8 @@ const SYSEX_MAX: u64 = 16;
 const PINS: u64 = 20;
 /// Voltages on A0..A5 during the run.
 const VOLTS: [f64; 6] = [0.4, 1.3, 2.0, 3.1, 3.9, 4.7];
+/// Byte times of silence that end a unit (analog reports come at most every 4 ms, 23 byte times).
+const QUIET_BYTES: u64 = 3;
 /// Firmata's version.
 const VERSION: Message = Message::ProtocolVersion { major: 2, minor: 5 };
 
@@ -233,6 +235,24 @@ pub fn drive(chip: Chip, frames: u64, seed: u64) -> (Chip, String) {
         let mut check = |m: &Message| allowed.check(m);
         let answered = host.wait_for(bound, &want, &mut check);
         assert!(answered, "io-server-firmata: unit {unit}: no {want:?} within {bound} cycles after {piece:02x?}");
+        // Then until the line is quiet, as a host waits for all it asked (a random piece may hold
+        // queries of its own): a board answering faster than it is asked cannot keep up with a host
+        // that never listens, and the ring would drop input for a reason that is not the firmware's.
+        let quiet_by = host.chip.cycles() + bound;
+        loop {
+            let before = host.bytes_out;
+            host.run(QUIET_BYTES * BYTE_CYCLES);
+            while let Some(m) = host.inbox.pop_front() {
+                allowed.check(&m);
+            }
+            if host.bytes_out == before && host.chip.board().uart_input_pending() == 0 {
+                break;
+            }
+            assert!(host.chip.cycles() < quiet_by, "io-server-firmata: unit {unit}: the line never went quiet");
+        }
+        if let Some(d) = host.chip.c_u16("dropped", 0) {
+            assert_eq!(d, 0, "unit {unit}: received bytes uart.c dropped (its ring was full) after {piece:02x?}");
+        }
         if let Some(boots) = host.chip.c_global("fm_boots", 0) {
             assert_eq!(boots, 1, "unit {unit}: main started again after {piece:02x?}");
         }

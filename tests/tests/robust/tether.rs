@@ -367,7 +367,10 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
                 let want = expected
                     .pop_front()
                     .unwrap_or_else(|| panic!("{}: unit {unit}: unasked frame {env:?} (a reset?)", host.chip.name));
-                model.check(&env, &want);
+                let checked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| model.check(&env, &want)));
+                if checked.is_err() {
+                    panic!("{}: unit {unit}: {env:?} does not answer as {want:?} after {piece:02x?}", host.chip.name);
+                }
                 tally.replies += 1;
             }
             assert!(expected.is_empty(), "{}: unit {unit}: replies missing: {expected:?}", host.chip.name);
