@@ -170,51 +170,5 @@ fn digital_write_and_report() {
     );
 }
 
-#[test]
-fn garbage_and_unknown_commands_do_not_stop_it() {
-    let mut dev = booted();
-    // Unknown sysex, an over-long sysex, stray data bytes, a sysex cut by a command, unknown commands.
-    let mut junk = vec![0xF0, 0x01, 0x02, 0xF7, 0x11, 0x22, 0xF0, 0x6B, 0xF4, 0xF1, 0xF2, 0xF6];
-    junk.push(0xF0);
-    junk.extend(std::iter::repeat_n(0x55, 300));
-    junk.push(0xF7);
-    dev.board.push_uart_input(&junk);
-    dev.run(SECOND / 10);
-    dev.inbox.clear();
-    dev.send(&Message::ProtocolVersionQuery);
-    let got = dev.wait_for(SECOND / 10, |m| matches!(m, Message::ProtocolVersion { .. }));
-    assert_eq!(got.map(|(_, m)| m), Some(Message::ProtocolVersion { major: 2, minor: 5 }));
-}
-
-#[test]
-fn random_bytes_neither_reset_nor_overflow_it() {
-    const BYTES: usize = 50_000;
-    const PIECE: usize = 64;
-    let mut dev = booted();
-    let mut state = 0x2545_F491_4F6C_DD1Du64; // xorshift64, fixed seed: the same stream every run
-    let mut piece = [0u8; PIECE];
-    for _ in 0..BYTES / PIECE {
-        for b in &mut piece {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            *b = (state >> 24) as u8;
-        }
-        dev.board.push_uart_input(&piece);
-        dev.run(PIECE as u64 * 10 * 16_000_000 / 57_143 + 1_000); // the piece's time on the wire
-        dev.inbox.clear();
-    }
-    dev.run(SECOND / 10);
-    assert_eq!(dev.boots(), 1, "the program restarted during the random stream");
-    let margin = dev.stack_margin();
-    assert!(margin > 1_000, "only {margin} bytes left between .bss and the deepest stack");
-    // Whatever the stream left half-parsed, a SYSTEM_RESET (a command byte: it ends any sysex) and a
-    // query get their answer.
-    dev.send(&Message::SystemReset);
-    dev.inbox.clear();
-    dev.send(&Message::FirmwareQuery);
-    dev.send(&Message::ProtocolVersionQuery);
-    let got = dev.wait_for(SECOND / 10, |m| matches!(m, Message::ProtocolVersion { .. }));
-    assert_eq!(got.map(|(_, m)| m), Some(Message::ProtocolVersion { major: 2, minor: 5 }));
-    println!("{BYTES} random bytes: no restart, {margin} bytes of stack margin left");
-}
+// Garbage, unknown commands, over-long sysex and random bytes: the robustness harness
+// (tests/tests/robust_images.rs, `io_server_firmata`) feeds 100,000 units of them.

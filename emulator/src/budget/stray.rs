@@ -78,7 +78,12 @@ mod tests {
     fn the_first_and_last_are_kept() {
         let mut s = StrayWrites::default();
         for addr in [0x300, 0x301, 0x302] {
-            s.note(StrayWrite { addr, pc: Some(2), cycle: u64::from(addr), sp: None });
+            s.note(StrayWrite {
+                addr,
+                pc: Some(2),
+                cycle: u64::from(addr),
+                sp: None,
+            });
         }
         assert_eq!(s.count, 3);
         assert_eq!(s.first.map(|w| w.addr), Some(0x300));
@@ -132,6 +137,9 @@ mod tests {
             sharebank      udata_shr   0x000070       data   0x000010\n\
             IDD_t_0      idata   0x0000a0       data   0x000005\n\
             \n                              Program Memory Usage\n";
-        assert_eq!(allocated_data(map), vec![(0x20, 0x2d), (0x70, 0x10), (0xa0, 5)]);
+        assert_eq!(
+            allocated_data(map),
+            vec![(0x20, 0x2d), (0x70, 0x10), (0xa0, 5)]
+        );
     }
 }

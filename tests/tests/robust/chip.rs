@@ -45,16 +45,30 @@ impl Chip {
     pub fn load(rel: &str) -> Self {
         let path = repo_root().join("firmware/images").join(rel);
         let is_elf = path.extension().is_some_and(|e| e == "elf");
-        if is_elf { Self::load_avr(rel, &path) } else { Self::load_pic(rel, &path) }
+        if is_elf {
+            Self::load_avr(rel, &path)
+        } else {
+            Self::load_pic(rel, &path)
+        }
     }
 
     fn load_avr(rel: &str, path: &Path) -> Self {
         let image = Image::load(path, MemoryLimits::ATMEGA328P)
             .unwrap_or_else(|e| panic!("{}: {e} (make -C firmware)", path.display()));
         let mut board = Atmega328p::new();
-        board.load_flash(&image.flash).expect("the image fits the flash");
-        let symbols: Vec<(String, u32)> = image.symbols.iter().map(|s| (s.name.clone(), s.address)).collect();
-        let end = symbols.iter().find(|(n, _)| n == "_end").map(|(_, a)| *a).expect("_end in the ELF");
+        board
+            .load_flash(&image.flash)
+            .expect("the image fits the flash");
+        let symbols: Vec<(String, u32)> = image
+            .symbols
+            .iter()
+            .map(|s| (s.name.clone(), s.address))
+            .collect();
+        let end = symbols
+            .iter()
+            .find(|(n, _)| n == "_end")
+            .map(|(_, a)| *a)
+            .expect("_end in the ELF");
         let end_of_globals = u16::try_from(end).expect("a data address");
         let from = usize::from(end_of_globals.max(SRAM_START) - SRAM_START);
         board.io_mut().sram_mut()[from..].fill(PAINT);
@@ -69,9 +83,11 @@ impl Chip {
     }
 
     fn load_pic(rel: &str, path: &Path) -> Self {
-        let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e} (make -C firmware)", path.display()));
+        let bytes = std::fs::read(path)
+            .unwrap_or_else(|e| panic!("{}: {e} (make -C firmware)", path.display()));
         let img = parse_hex(&bytes).expect("the PIC image parses");
-        let map_text = std::fs::read_to_string(path.with_extension("map")).expect("the gplink map beside the hex");
+        let map_text = std::fs::read_to_string(path.with_extension("map"))
+            .expect("the gplink map beside the hex");
         let mut board = Pic16f877::new();
         board.load_flash(&img.words).expect("the image fits");
         if let Some(word) = img.config {
@@ -125,7 +141,13 @@ impl Chip {
         match &mut self.core {
             Core::Avr(b) => {
                 let stop = b.run_until(cycle).expect("the AVR core runs");
-                assert_eq!(stop, AvrStop::CycleLimit, "{}: the firmware stopped at cycle {}", self.name, b.cycles());
+                assert_eq!(
+                    stop,
+                    AvrStop::CycleLimit,
+                    "{}: the firmware stopped at cycle {}",
+                    self.name,
+                    b.cycles()
+                );
                 self.min_sp = self.min_sp.min(b.cpu().sp);
             }
             Core::Pic(b) => {
@@ -133,7 +155,9 @@ impl Chip {
                 if b.cycles() == 0 {
                     b.run_until(1).expect("the PIC core runs");
                 }
-                let stop = b.run_until_pc(PIC_RESET_VECTOR, cycle).expect("the PIC core runs");
+                let stop = b
+                    .run_until_pc(PIC_RESET_VECTOR, cycle)
+                    .expect("the PIC core runs");
                 assert_eq!(
                     stop,
                     PicStop::CycleLimit,
@@ -155,7 +179,10 @@ impl Chip {
 
     /// Address of a symbol (AVR: data or flash address from the ELF; PIC: map address).
     pub fn symbol(&self, name: &str) -> Option<u32> {
-        self.symbols.iter().find(|(n, _)| n == name).map(|(_, a)| *a)
+        self.symbols
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, a)| *a)
     }
 
     /// One byte of data memory at `addr` (AVR data space; PIC 9-bit file address).
@@ -168,13 +195,20 @@ impl Chip {
 
     /// A C global's byte `offset` by its C name (sdcc prefixes `_`), if the image has it.
     pub fn c_global(&self, cname: &str, offset: u32) -> Option<u8> {
-        let name = if self.is_pic() { format!("_{cname}") } else { cname.to_owned() };
+        let name = if self.is_pic() {
+            format!("_{cname}")
+        } else {
+            cname.to_owned()
+        };
         self.symbol(&name).map(|a| self.ram(a + offset))
     }
 
     /// A little-endian u16 C global array's element `i`.
     pub fn c_u16(&self, cname: &str, i: u32) -> Option<u16> {
-        Some(u16::from_le_bytes([self.c_global(cname, 2 * i)?, self.c_global(cname, 2 * i + 1)?]))
+        Some(u16::from_le_bytes([
+            self.c_global(cname, 2 * i)?,
+            self.c_global(cname, 2 * i + 1)?,
+        ]))
     }
 
     /// Checks everything the harness watches and returns a one-line account of the stack. Panics on a
@@ -184,12 +218,26 @@ impl Chip {
             Core::Avr(b) => {
                 assert_eq!(b.watchdog_resets(), 0, "{}: watchdog resets", self.name);
                 let stray = b.stray_writes();
-                assert_eq!(stray.count, 0, "{}: stores outside the data (below SP): {stray:?}", self.name);
+                assert_eq!(
+                    stray.count, 0,
+                    "{}: stores outside the data (below SP): {stray:?}",
+                    self.name
+                );
                 let from = usize::from(self.end_of_globals - SRAM_START);
                 let untouched = b.sram()[from..].iter().take_while(|&&v| v == PAINT).count();
                 let lowest = usize::from(self.end_of_globals) + untouched;
-                assert!(untouched > 0, "{}: the stack reached the globals (end {:#x})", self.name, self.end_of_globals);
-                assert!(self.min_sp >= self.end_of_globals, "{}: SP {:#x} below the globals", self.name, self.min_sp);
+                assert!(
+                    untouched > 0,
+                    "{}: the stack reached the globals (end {:#x})",
+                    self.name,
+                    self.end_of_globals
+                );
+                assert!(
+                    self.min_sp >= self.end_of_globals,
+                    "{}: SP {:#x} below the globals",
+                    self.name,
+                    self.min_sp
+                );
                 format!(
                     "stack peak {} bytes (RAMEND {:#x} down to {lowest:#x}), {untouched} bytes never touched above the globals' end {:#x}; lowest SP sampled {:#x}; no stray store",
                     usize::from(RAMEND) + 1 - lowest,
@@ -201,9 +249,18 @@ impl Chip {
             Core::Pic(b) => {
                 assert_eq!(b.watchdog_resets(), 0, "{}: watchdog resets", self.name);
                 let stray = b.stray_writes();
-                assert_eq!(stray.count, 0, "{}: stores to registers no section allocates: {stray:?}", self.name);
+                assert_eq!(
+                    stray.count, 0,
+                    "{}: stores to registers no section allocates: {stray:?}",
+                    self.name
+                );
                 let s = b.stack_report();
-                assert_eq!((s.overflows, s.underflows), (0, 0), "{}: hardware stack {s:?}", self.name);
+                assert_eq!(
+                    (s.overflows, s.underflows),
+                    (0, 0),
+                    "{}: hardware stack {s:?}",
+                    self.name
+                );
                 assert!(s.peak_depth <= HARDWARE_STACK_LEVELS);
                 format!(
                     "hardware stack peak {} of {HARDWARE_STACK_LEVELS} levels, no overflow; no store outside the map's {} data sections",
@@ -229,7 +286,9 @@ fn data_symbols(text: &str) -> Vec<(String, u32)> {
     for line in text.lines() {
         let mut parts = line.split_whitespace();
         if let (Some(name), Some(addr), Some("data")) = (parts.next(), parts.next(), parts.next())
-            && let Some(v) = addr.strip_prefix("0x").and_then(|h| u32::from_str_radix(h, 16).ok())
+            && let Some(v) = addr
+                .strip_prefix("0x")
+                .and_then(|h| u32::from_str_radix(h, 16).ok())
         {
             out.push((name.to_string(), v));
         }

@@ -64,13 +64,22 @@ pub struct CompactQ {
 impl CompactQ {
     /// The model of an image of `spec`.
     pub fn new(spec: CompactQSpec) -> Self {
-        Self { spec, identity: None, last_us: 0 }
+        Self {
+            spec,
+            identity: None,
+            last_us: 0,
+        }
     }
 }
 
 /// What compact-q answers a frame with a good CRC (`payload`), per cq_main.c's `request`.
 fn predict(payload: &[u8], identity: &Body) -> Expect {
-    let error = |seq, code| Expect::Exact(Envelope { seq, body: Body::Error { code } });
+    let error = |seq, code| {
+        Expect::Exact(Envelope {
+            seq,
+            body: Body::Error { code },
+        })
+    };
     let Some(&seq) = payload.first() else {
         return error(0, ErrorCode::Undecodable);
     };
@@ -91,12 +100,18 @@ fn predict(payload: &[u8], identity: &Body) -> Expect {
                 && params.actions == 3
                 && params.q_init <= params.q_max
                 && (20..=60_000).contains(&params.period_ms);
-            if ok { Expect::Reply(seq, env.body) } else { error(seq, ErrorCode::OutOfRange) }
+            if ok {
+                Expect::Reply(seq, env.body)
+            } else {
+                error(seq, ErrorCode::OutOfRange)
+            }
         }
         // No policy is saved during the run.
         Body::PolicyLoad => error(seq, ErrorCode::OutOfRange),
         Body::LearnStop | Body::PolicySave => exact(Body::Ack),
-        Body::QTableRead { offset, len } if offset > CELLS || len > CHUNK_CAP => error(seq, ErrorCode::OutOfRange),
+        Body::QTableRead { offset, len } if offset > CELLS || len > CHUNK_CAP => {
+            error(seq, ErrorCode::OutOfRange)
+        }
         body => Expect::Reply(seq, body),
     }
 }
@@ -114,21 +129,49 @@ impl Model for CompactQ {
         true
     }
     fn prepare(&mut self, host: &mut Host, boot: &Envelope) {
-        assert!(matches!(boot.body, Body::Identity { .. }), "boot message {boot:?}");
+        assert!(
+            matches!(boot.body, Body::Identity { .. }),
+            "boot message {boot:?}"
+        );
         self.identity = Some(boot.body.clone());
         for (ch, level) in SENSORS.into_iter().enumerate() {
             // The middle of the 8-bit reading's ADC step: 10-bit code level * 4 + 2.
             let volts = (f64::from(level) * 4.0 + 2.0) / 1024.0 * 5.0;
-            host.chip.board().set_adc_voltage(ch as u8, volts).expect("an ADC channel");
+            host.chip
+                .board()
+                .set_adc_voltage(ch as u8, volts)
+                .expect("an ADC channel");
         }
         let max = 4_000 * self.spec.byte_cycles;
-        assert_eq!(host.request(self, 1, Body::LearnStart { params: paper_params(0xBAD_5EED) }, max), Body::Ack);
+        assert_eq!(
+            host.request(
+                self,
+                1,
+                Body::LearnStart {
+                    params: paper_params(0xBAD_5EED)
+                },
+                max
+            ),
+            Body::Ack
+        );
     }
     fn refused(&mut self, rng: &mut Rng) -> (Body, ErrorCode) {
         let mut p = paper_params(rng.next_u64() as u32);
         match rng.below(9) {
-            0 => p.states = if rng.below(2) == 0 { rng.below(15) as u8 } else { 16 + rng.below(240) as u8 },
-            1 => p.actions = if rng.below(2) == 0 { rng.below(3) as u8 } else { 4 + rng.below(252) as u8 },
+            0 => {
+                p.states = if rng.below(2) == 0 {
+                    rng.below(15) as u8
+                } else {
+                    16 + rng.below(240) as u8
+                }
+            }
+            1 => {
+                p.actions = if rng.below(2) == 0 {
+                    rng.below(3) as u8
+                } else {
+                    4 + rng.below(252) as u8
+                }
+            }
             2 => {
                 p.q_max = rng.below(255) as u8;
                 p.q_init = p.q_max + 1 + rng.below(u64::from(255 - p.q_max)) as u8;
@@ -136,18 +179,34 @@ impl Model for CompactQ {
             3 => p.period_ms = rng.below(20) as u16,
             4 => p.period_ms = 60_001 + rng.below(5_535) as u16,
             5 => {
-                let body = Body::QTableRead { offset: 46 + rng.below(65_490) as u16, len: rng.below(33) as u8 };
+                let body = Body::QTableRead {
+                    offset: 46 + rng.below(65_490) as u16,
+                    len: rng.below(33) as u8,
+                };
                 return (body, ErrorCode::OutOfRange);
             }
             6 => {
-                let body = Body::QTableRead { offset: rng.below(46) as u16, len: 33 + rng.below(223) as u8 };
+                let body = Body::QTableRead {
+                    offset: rng.below(46) as u16,
+                    len: 33 + rng.below(223) as u8,
+                };
                 return (body, ErrorCode::OutOfRange);
             }
-            7 => return (Body::SetPinMode { pin: rng.next_u64() as u8, mode: PinMode::Output }, ErrorCode::UnknownMessage),
+            7 => {
+                return (
+                    Body::SetPinMode {
+                        pin: rng.next_u64() as u8,
+                        mode: PinMode::Output,
+                    },
+                    ErrorCode::UnknownMessage,
+                );
+            }
             _ => {
                 let body = match rng.below(4) {
                     0 => Body::Observe,
-                    1 => Body::Act { action: rng.next_u64() as u8 },
+                    1 => Body::Act {
+                        action: rng.next_u64() as u8,
+                    },
                     2 => Body::CapabilityQuery,
                     _ => Body::Ack,
                 };
@@ -158,15 +217,25 @@ impl Model for CompactQ {
     }
     fn checked(&mut self, rng: &mut Rng) -> Body {
         match rng.below(4) {
-            0 => Body::Ping { host_time_us: rng.next_u64() as u32 },
+            0 => Body::Ping {
+                host_time_us: rng.next_u64() as u32,
+            },
             1 => Body::IdentityRequest,
-            2 => Body::QTableRead { offset: rng.below(46) as u16, len: rng.below(33) as u8 },
-            _ => Body::RewardStatsRead { first_minute: rng.below(4) as u16 },
+            2 => Body::QTableRead {
+                offset: rng.below(46) as u16,
+                len: rng.below(33) as u8,
+            },
+            _ => Body::RewardStatsRead {
+                first_minute: rng.below(4) as u16,
+            },
         }
     }
     fn on_checked(&mut self, seq: u8, body: &Body) -> Expect {
         match body {
-            Body::IdentityRequest => Expect::Exact(Envelope { seq, body: self.identity.clone().expect("booted") }),
+            Body::IdentityRequest => Expect::Exact(Envelope {
+                seq,
+                body: self.identity.clone().expect("booted"),
+            }),
             _ => Expect::Reply(seq, body.clone()),
         }
     }
@@ -178,7 +247,11 @@ impl Model for CompactQ {
         let id = Body::Ack;
         matches!(
             predict(payload, &id),
-            Expect::Reply(_, Body::LearnStart { .. }) | Expect::Exact(Envelope { body: Body::Ack, .. })
+            Expect::Reply(_, Body::LearnStart { .. })
+                | Expect::Exact(Envelope {
+                    body: Body::Ack,
+                    ..
+                })
         )
     }
     fn indexes(&self) -> &[u8] {
@@ -191,18 +264,47 @@ impl Model for CompactQ {
             Expect::Reply(seq, request) => {
                 assert_eq!(got.seq, *seq, "seq of the reply to {request:?}: {got:?}");
                 match (request, &got.body) {
-                    (Body::Ping { host_time_us }, Body::Pong { host_time_us: echo, device_time_us }) => {
+                    (
+                        Body::Ping { host_time_us },
+                        Body::Pong {
+                            host_time_us: echo,
+                            device_time_us,
+                        },
+                    ) => {
                         assert_eq!(echo, host_time_us);
                         // Microseconds since reset wrap after 71.6 minutes: forward in wrapping arithmetic.
-                        assert!(device_time_us.wrapping_sub(self.last_us) < 1 << 31, "device time went back");
+                        assert!(
+                            device_time_us.wrapping_sub(self.last_us) < 1 << 31,
+                            "device time went back"
+                        );
                         self.last_us = *device_time_us;
                     }
-                    (Body::QTableRead { offset, len }, Body::QTableChunk { offset: o, total, values }) => {
+                    (
+                        Body::QTableRead { offset, len },
+                        Body::QTableChunk {
+                            offset: o,
+                            total,
+                            values,
+                        },
+                    ) => {
                         assert_eq!((o, *total), (offset, CELLS));
-                        assert_eq!(values.len(), usize::from(*len).min(usize::from(CELLS - offset)));
-                        assert!(values.iter().all(|&q| q <= 240), "a cell above q_max: {values:?}");
+                        assert_eq!(
+                            values.len(),
+                            usize::from(*len).min(usize::from(CELLS - offset))
+                        );
+                        assert!(
+                            values.iter().all(|&q| q <= 240),
+                            "a cell above q_max: {values:?}"
+                        );
                     }
-                    (Body::RewardStatsRead { first_minute }, Body::RewardStats { first_minute: f, total_minutes, sums }) => {
+                    (
+                        Body::RewardStatsRead { first_minute },
+                        Body::RewardStats {
+                            first_minute: f,
+                            total_minutes,
+                            sums,
+                        },
+                    ) => {
                         assert_eq!(f, first_minute);
                         let n = total_minutes.saturating_sub(*first_minute).min(STATS_CAP);
                         assert_eq!(sums.len(), usize::from(n));
@@ -223,10 +325,25 @@ impl Model for CompactQ {
         let max = 4_000 * self.spec.byte_cycles;
         let id = host.request(self, seq, Body::IdentityRequest, max);
         assert_eq!(Some(&id), self.identity.as_ref(), "Identity at the end");
-        assert_eq!(host.chip.c_global("hal_rx_lost", 0), Some(0), "received bytes lost");
+        assert_eq!(
+            host.chip.c_global("hal_rx_lost", 0),
+            Some(0),
+            "received bytes lost"
+        );
         assert_eq!(host.chip.c_global("cq_mode", 0), Some(1), "still learning");
-        let steps = host.chip.c_global("cq_steps", 0).map(u16::from).unwrap_or(0)
-            | host.chip.c_global("cq_steps", 1).map(u16::from).unwrap_or(0) << 8;
-        format!("still learning ({steps} learning cycles mod 65,536), hal_rx_lost 0 (compact-q keeps no error counters)")
+        let steps = host
+            .chip
+            .c_global("cq_steps", 0)
+            .map(u16::from)
+            .unwrap_or(0)
+            | host
+                .chip
+                .c_global("cq_steps", 1)
+                .map(u16::from)
+                .unwrap_or(0)
+                << 8;
+        format!(
+            "still learning ({steps} learning cycles mod 65,536), hal_rx_lost 0 (compact-q keeps no error counters)"
+        )
     }
 }

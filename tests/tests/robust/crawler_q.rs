@@ -36,13 +36,26 @@ fn reply_to(seq: u8, body: &Body) -> Expect {
         Body::IdentityRequest | Body::Ping { .. } => Expect::Reply(seq, body.clone()),
         Body::QTableRead { offset, len } => {
             if len > CHUNK || offset > TABLE_BYTES || u16::from(len) > TABLE_BYTES - offset {
-                Expect::Exact(Envelope { seq, body: Body::Error { code: ErrorCode::OutOfRange } })
+                Expect::Exact(Envelope {
+                    seq,
+                    body: Body::Error {
+                        code: ErrorCode::OutOfRange,
+                    },
+                })
             } else {
                 Expect::Reply(seq, body.clone())
             }
         }
-        Body::LearnStop => Expect::Exact(Envelope { seq, body: Body::Ack }),
-        _ => Expect::Exact(Envelope { seq, body: Body::Error { code: ErrorCode::UnknownMessage } }),
+        Body::LearnStop => Expect::Exact(Envelope {
+            seq,
+            body: Body::Ack,
+        }),
+        _ => Expect::Exact(Envelope {
+            seq,
+            body: Body::Error {
+                code: ErrorCode::UnknownMessage,
+            },
+        }),
     }
 }
 
@@ -57,39 +70,64 @@ impl Model for CrawlerQ {
         false
     }
     fn prepare(&mut self, _host: &mut Host, boot: &Envelope) {
-        assert!(matches!(boot.body, Body::Identity { .. }), "boot message {boot:?}");
+        assert!(
+            matches!(boot.body, Body::Identity { .. }),
+            "boot message {boot:?}"
+        );
         self.identity = Some(boot.body.clone());
         // The empty table follows the Identity, with seqs 1 and 2.
         self.next_report = (1, 0);
     }
     fn refused(&mut self, rng: &mut Rng) -> (Body, ErrorCode) {
         let body = match rng.below(8) {
-            0 => Body::QTableRead { offset: rng.below(65) as u16, len: CHUNK + 1 + rng.below(223) as u8 },
-            1 => Body::QTableRead { offset: 65 + rng.below(65_471) as u16, len: rng.below(33) as u8 },
+            0 => Body::QTableRead {
+                offset: rng.below(65) as u16,
+                len: CHUNK + 1 + rng.below(223) as u8,
+            },
+            1 => Body::QTableRead {
+                offset: 65 + rng.below(65_471) as u16,
+                len: rng.below(33) as u8,
+            },
             2 => {
                 let offset = 33 + rng.below(32) as u16;
-                Body::QTableRead { offset, len: (TABLE_BYTES - offset + 1) as u8 + rng.below(u64::from(offset - 32)) as u8 }
+                Body::QTableRead {
+                    offset,
+                    len: (TABLE_BYTES - offset + 1) as u8 + rng.below(u64::from(offset - 32)) as u8,
+                }
             }
-            3 => Body::SetPinMode { pin: rng.next_u64() as u8, mode: PinMode::Servo },
-            4 => Body::Act { action: rng.next_u64() as u8 },
-            5 => Body::RewardStatsRead { first_minute: rng.next_u64() as u16 },
+            3 => Body::SetPinMode {
+                pin: rng.next_u64() as u8,
+                mode: PinMode::Servo,
+            },
+            4 => Body::Act {
+                action: rng.next_u64() as u8,
+            },
+            5 => Body::RewardStatsRead {
+                first_minute: rng.next_u64() as u16,
+            },
             6 => Body::PolicySave,
             _ => Body::Observe,
         };
         let code = match reply_to(0, &body) {
-            Expect::Exact(Envelope { body: Body::Error { code }, .. }) => code,
+            Expect::Exact(Envelope {
+                body: Body::Error { code },
+                ..
+            }) => code,
             other => panic!("{body:?} is not refused: {other:?}"),
         };
         (body, code)
     }
     fn checked(&mut self, rng: &mut Rng) -> Body {
         match rng.below(3) {
-            0 => Body::Ping { host_time_us: rng.next_u64() as u32 },
+            0 => Body::Ping {
+                host_time_us: rng.next_u64() as u32,
+            },
             1 => Body::IdentityRequest,
             // Below 32 bytes: a whole report is never mistaken for a reply.
             _ => {
                 let offset = rng.below(u64::from(TABLE_BYTES)) as u16;
-                let len = rng.below(u64::from((TABLE_BYTES - offset).min(u16::from(CHUNK) - 1)) + 1) as u8;
+                let len = rng.below(u64::from((TABLE_BYTES - offset).min(u16::from(CHUNK) - 1)) + 1)
+                    as u8;
                 Body::QTableRead { offset, len }
             }
         }
@@ -99,7 +137,10 @@ impl Model for CrawlerQ {
     }
     fn unplanned(&mut self, payload: &[u8]) -> Expect {
         match firmware_lib_decode(payload) {
-            Err((seq, code)) => Expect::Exact(Envelope { seq, body: Body::Error { code } }),
+            Err((seq, code)) => Expect::Exact(Envelope {
+                seq,
+                body: Body::Error { code },
+            }),
             Ok(env) => reply_to(env.seq, &env.body),
         }
     }
@@ -117,13 +158,32 @@ impl Model for CrawlerQ {
                 assert_eq!(got.seq, *seq, "seq of the reply to {request:?}: {got:?}");
                 match (request, &got.body) {
                     (Body::IdentityRequest, id) => assert_eq!(Some(id), self.identity.as_ref()),
-                    (Body::Ping { host_time_us }, Body::Pong { host_time_us: echo, device_time_us }) => {
+                    (
+                        Body::Ping { host_time_us },
+                        Body::Pong {
+                            host_time_us: echo,
+                            device_time_us,
+                        },
+                    ) => {
                         assert_eq!(echo, host_time_us);
-                        assert!(device_time_us.wrapping_sub(self.last_us) < 1 << 31, "device time went back");
+                        assert!(
+                            device_time_us.wrapping_sub(self.last_us) < 1 << 31,
+                            "device time went back"
+                        );
                         self.last_us = *device_time_us;
                     }
-                    (Body::QTableRead { offset, len }, Body::QTableChunk { offset: o, total, values }) => {
-                        assert_eq!((o, *total, values.len()), (offset, TABLE_BYTES, usize::from(*len)));
+                    (
+                        Body::QTableRead { offset, len },
+                        Body::QTableChunk {
+                            offset: o,
+                            total,
+                            values,
+                        },
+                    ) => {
+                        assert_eq!(
+                            (o, *total, values.len()),
+                            (offset, TABLE_BYTES, usize::from(*len))
+                        );
                     }
                     (req, rep) => panic!("{rep:?} does not answer {req:?}"),
                 }
@@ -131,15 +191,32 @@ impl Model for CrawlerQ {
         }
     }
     fn input_lost(&self, chip: &Chip) -> u64 {
-        UART_LOSS_COUNTERS.iter().map(|&i| u64::from(chip.c_u16("counters", i).unwrap_or(0))).sum()
+        UART_LOSS_COUNTERS
+            .iter()
+            .map(|&i| u64::from(chip.c_u16("counters", i).unwrap_or(0)))
+            .sum()
     }
     fn is_report(&mut self, got: &Envelope) -> bool {
         let (seq, offset) = self.next_report;
-        let Body::QTableChunk { offset: o, total, values } = &got.body else { return false };
-        if got.seq != seq || *o != offset || *total != TABLE_BYTES || values.len() != usize::from(CHUNK) {
+        let Body::QTableChunk {
+            offset: o,
+            total,
+            values,
+        } = &got.body
+        else {
+            return false;
+        };
+        if got.seq != seq
+            || *o != offset
+            || *total != TABLE_BYTES
+            || values.len() != usize::from(CHUNK)
+        {
             return false;
         }
-        self.next_report = (seq.wrapping_add(1), (offset + u16::from(CHUNK)) % TABLE_BYTES);
+        self.next_report = (
+            seq.wrapping_add(1),
+            (offset + u16::from(CHUNK)) % TABLE_BYTES,
+        );
         self.reports += 1;
         true
     }
@@ -148,9 +225,16 @@ impl Model for CrawlerQ {
         let id = host.request(self, seq, Body::IdentityRequest, max);
         assert_eq!(Some(&id), self.identity.as_ref(), "Identity at the end");
         for i in UART_LOSS_COUNTERS {
-            assert_eq!(host.chip.c_u16("counters", i), Some(0), "uart.c's counter {i} (UART losses)");
+            assert_eq!(
+                host.chip.c_u16("counters", i),
+                Some(0),
+                "uart.c's counter {i} (UART losses)"
+            );
         }
         let learning = host.chip.c_global("learning", 0);
-        format!("{} table reports stepped over (seqs in order); uart.c's loss counters 0; learning flag {learning:?}", self.reports)
+        format!(
+            "{} table reports stepped over (seqs in order); uart.c's loss counters 0; learning flag {learning:?}",
+            self.reports
+        )
     }
 }

@@ -102,12 +102,22 @@ impl Allowed {
         self.unasked += 1;
         match m {
             Message::AnalogIo { pin, value } => {
-                let v = VOLTS.get(usize::from(*pin)).unwrap_or_else(|| panic!("analog report of A{pin}"));
-                assert!((f64::from(*value) - v / 5.0 * 1023.0).abs() <= 1.0, "A{pin} reported as {value}");
+                let v = VOLTS
+                    .get(usize::from(*pin))
+                    .unwrap_or_else(|| panic!("analog report of A{pin}"));
+                assert!(
+                    (f64::from(*value) - v / 5.0 * 1023.0).abs() <= 1.0,
+                    "A{pin} reported as {value}"
+                );
             }
             Message::DigitalIo { port, .. } => assert!(*port < 3, "a report of port {port}"),
-            Message::PinStateResponse { pin, .. } => assert!(u64::from(*pin) < PINS, "state of pin {pin}"),
-            m if *m == VERSION || *m == self.firmware || *m == self.capabilities || *m == self.mapping => {}
+            Message::PinStateResponse { pin, .. } => {
+                assert!(u64::from(*pin) < PINS, "state of pin {pin}")
+            }
+            m if *m == VERSION
+                || *m == self.firmware
+                || *m == self.capabilities
+                || *m == self.mapping => {}
             other => panic!("io-server-firmata sent {other:?}"),
         }
     }
@@ -116,7 +126,10 @@ impl Allowed {
 /// A valid query, and the reply it earns.
 fn probe(rng: &mut Rng, allowed: &Allowed) -> (Vec<Message>, Message) {
     match rng.below(16) {
-        0 => (vec![Message::SystemReset, Message::ProtocolVersionQuery], VERSION),
+        0 => (
+            vec![Message::SystemReset, Message::ProtocolVersionQuery],
+            VERSION,
+        ),
         1 => (vec![Message::CapabilityQuery], allowed.capabilities.clone()),
         2 | 3 => (vec![Message::AnalogMappingQuery], allowed.mapping.clone()),
         4..=8 => (vec![Message::FirmwareQuery], allowed.firmware.clone()),
@@ -131,7 +144,11 @@ fn out_of_range(rng: &mut Rng) -> Vec<u8> {
     match rng.below(12) {
         0 => vec![0xF4, bad_pin(rng), rng.below(12) as u8],
         // Modes this board lacks (5..10 are I2C, OneWire, stepper...; 12.. unknown).
-        1 => vec![0xF4, 2 + rng.below(18) as u8, [5, 6, 7, 8, 9, 10][rng.below(6) as usize] + rng.below(2) as u8 * 7],
+        1 => vec![
+            0xF4,
+            2 + rng.below(18) as u8,
+            [5, 6, 7, 8, 9, 10][rng.below(6) as usize] + rng.below(2) as u8 * 7,
+        ],
         2 => vec![0xF5, bad_pin(rng), 1],
         3 => vec![0x90 | (3 + rng.below(13)) as u8, 0x7F, 0x01],
         4 => vec![0xC0 | (6 + rng.below(10)) as u8, 1],
@@ -144,14 +161,20 @@ fn out_of_range(rng: &mut Rng) -> Vec<u8> {
         9 => vec![0xE0 | (14 + rng.below(2)) as u8, 0x7F, 0x7F],
         // Sysex commands it does not implement (I2C, string data, scheduler, extended ID...).
         10 => {
-            let id = [0x00, 0x71, 0x76, 0x77, 0x78, 0x7B, 0x7C, 0x7D, 0x7E, 0x61, 0x62][rng.below(11) as usize];
+            let id = [
+                0x00, 0x71, 0x76, 0x77, 0x78, 0x7B, 0x7C, 0x7D, 0x7E, 0x61, 0x62,
+            ][rng.below(11) as usize];
             let mut v = vec![0xF0, id];
             v.extend((0..rng.below(10)).map(|_| data(rng)));
             v.push(0xF7);
             v
         }
         // System bytes with no meaning here (MIDI's), and a stray END_SYSEX.
-        _ => vec![[0xF1, 0xF2, 0xF3, 0xF6, 0xF7, 0xF8, 0xFA, 0xFB, 0xFC, 0xFD, 0xFE][rng.below(11) as usize]],
+        _ => vec![
+            [
+                0xF1, 0xF2, 0xF3, 0xF6, 0xF7, 0xF8, 0xFA, 0xFB, 0xFC, 0xFD, 0xFE,
+            ][rng.below(11) as usize],
+        ],
     }
 }
 
@@ -168,30 +191,53 @@ pub fn drive(chip: Chip, frames: u64, seed: u64) -> (Chip, String) {
     let second = host.chip.board().cycle_hz();
     // REPORT_VERSION and REPORT_FIRMWARE after reset, as StandardFirmata.
     host.run(second / 10);
-    assert_eq!(host.inbox.pop_front(), Some(VERSION), "REPORT_VERSION after reset");
+    assert_eq!(
+        host.inbox.pop_front(),
+        Some(VERSION),
+        "REPORT_VERSION after reset"
+    );
     let firmware = host.inbox.pop_front().expect("REPORT_FIRMWARE after reset");
-    assert!(matches!(&firmware, Message::Firmware(f) if f.name_str() == Some("io-server-firmata")), "{firmware:?}");
+    assert!(
+        matches!(&firmware, Message::Firmware(f) if f.name_str() == Some("io-server-firmata")),
+        "{firmware:?}"
+    );
     host.chip.arm_watches();
     for (ch, v) in VOLTS.iter().enumerate() {
-        host.chip.board().set_adc_voltage(ch as u8, *v).expect("ADC channel");
+        host.chip
+            .board()
+            .set_adc_voltage(ch as u8, *v)
+            .expect("ADC channel");
     }
     let ask = |host: &mut Host, q: Message| {
         host.send(&q);
         host.run(second / 20);
-        host.inbox.pop_front().unwrap_or_else(|| panic!("no reply to {q:?}"))
+        host.inbox
+            .pop_front()
+            .unwrap_or_else(|| panic!("no reply to {q:?}"))
     };
     let capabilities = ask(&mut host, Message::CapabilityQuery);
     let mapping = ask(&mut host, Message::AnalogMappingQuery);
-    assert!(matches!(capabilities, Message::CapabilityResponse(_)) && matches!(mapping, Message::AnalogMappingResponse(_)));
-    let mut allowed = Allowed { firmware, capabilities, mapping, unasked: 0 };
+    assert!(
+        matches!(capabilities, Message::CapabilityResponse(_))
+            && matches!(mapping, Message::AnalogMappingResponse(_))
+    );
+    let mut allowed = Allowed {
+        firmware,
+        capabilities,
+        mapping,
+        unasked: 0,
+    };
     let mut rng = Rng::new(seed);
-    let (mut random, mut corrupted, mut oversize, mut refused, mut probes) = (0u64, 0u64, 0u64, 0u64, 0u64);
+    let (mut random, mut corrupted, mut oversize, mut refused, mut probes) =
+        (0u64, 0u64, 0u64, 0u64, 0u64);
     let mut bytes_in = 0u64;
     for unit in 0..frames {
         let piece: Vec<u8> = match rng.below(4) {
             0 => {
                 random += 1;
-                (0..1 + rng.below(40)).map(|_| rng.next_u64() as u8).collect()
+                (0..1 + rng.below(40))
+                    .map(|_| rng.next_u64() as u8)
+                    .collect()
             }
             1 => {
                 corrupted += 1;
@@ -234,7 +280,10 @@ pub fn drive(chip: Chip, frames: u64, seed: u64) -> (Chip, String) {
         let bound = (piece.len() as u64 + 200) * BYTE_CYCLES + second / 4;
         let mut check = |m: &Message| allowed.check(m);
         let answered = host.wait_for(bound, &want, &mut check);
-        assert!(answered, "io-server-firmata: unit {unit}: no {want:?} within {bound} cycles after {piece:02x?}");
+        assert!(
+            answered,
+            "io-server-firmata: unit {unit}: no {want:?} within {bound} cycles after {piece:02x?}"
+        );
         // Then until the line is quiet, as a host waits for all it asked (a random piece may hold
         // queries of its own): a board answering faster than it is asked cannot keep up with a host
         // that never listens, and the ring would drop input for a reason that is not the firmware's.
@@ -248,13 +297,22 @@ pub fn drive(chip: Chip, frames: u64, seed: u64) -> (Chip, String) {
             if host.bytes_out == before && host.chip.board().uart_input_pending() == 0 {
                 break;
             }
-            assert!(host.chip.cycles() < quiet_by, "io-server-firmata: unit {unit}: the line never went quiet");
+            assert!(
+                host.chip.cycles() < quiet_by,
+                "io-server-firmata: unit {unit}: the line never went quiet"
+            );
         }
         if let Some(d) = host.chip.c_u16("dropped", 0) {
-            assert_eq!(d, 0, "unit {unit}: received bytes uart.c dropped (its ring was full) after {piece:02x?}");
+            assert_eq!(
+                d, 0,
+                "unit {unit}: received bytes uart.c dropped (its ring was full) after {piece:02x?}"
+            );
         }
         if let Some(boots) = host.chip.c_global("fm_boots", 0) {
-            assert_eq!(boots, 1, "unit {unit}: main started again after {piece:02x?}");
+            assert_eq!(
+                boots, 1,
+                "unit {unit}: main started again after {piece:02x?}"
+            );
         }
     }
     host.run(second / 10);

@@ -60,7 +60,12 @@ pub const ALICE: IoServerSpec = IoServerSpec {
 };
 
 /// io-server-qbert on the ATmega328P: its arms hold two servo slots from boot.
-pub const QBERT: IoServerSpec = IoServerSpec { robot: "qbert", boot_servos: &[9, 10], encoders: 1, ..ALICE };
+pub const QBERT: IoServerSpec = IoServerSpec {
+    robot: "qbert",
+    boot_servos: &[9, 10],
+    encoders: 1,
+    ..ALICE
+};
 
 /// Counter indexes of counters.h past the six ErrorCodes.
 const COUNTER_EMPTY: usize = 6;
@@ -81,17 +86,35 @@ pub struct IoServer {
 impl IoServer {
     /// The model of an image of `spec`.
     pub fn new(spec: IoServerSpec) -> Self {
-        Self { spec, identity: None, servos: spec.boot_servos.to_vec(), joints: [60, 60], last_device_us: 0, last_millis: 0 }
+        Self {
+            spec,
+            identity: None,
+            servos: spec.boot_servos.to_vec(),
+            joints: [60, 60],
+            last_device_us: 0,
+            last_millis: 0,
+        }
     }
 
     fn state_request(&self, rng: &mut Rng) -> Body {
         let pins = self.spec.servo_pins;
         let pin = pins[rng.below(pins.len() as u64) as usize];
         match rng.below(4) {
-            0 => Body::SetPinMode { pin, mode: PinMode::Servo },
-            1 if rng.below(3) == 0 => Body::SetPinMode { pin, mode: PinMode::Output },
-            1 | 2 => Body::ServoWrite { pin, value: ServoValue::Micros(544 + rng.below(1_857) as u16) },
-            _ => Body::Act { action: rng.below(4) as u8 },
+            0 => Body::SetPinMode {
+                pin,
+                mode: PinMode::Servo,
+            },
+            1 if rng.below(3) == 0 => Body::SetPinMode {
+                pin,
+                mode: PinMode::Output,
+            },
+            1 | 2 => Body::ServoWrite {
+                pin,
+                value: ServoValue::Micros(544 + rng.below(1_857) as u16),
+            },
+            _ => Body::Act {
+                action: rng.below(4) as u8,
+            },
         }
     }
 }
@@ -132,64 +155,138 @@ impl Model for IoServer {
         false
     }
     fn prepare(&mut self, host: &mut Host, boot: &Envelope) {
-        assert!(matches!(boot.body, Body::Identity { .. }), "boot message {boot:?}");
+        assert!(
+            matches!(boot.body, Body::Identity { .. }),
+            "boot message {boot:?}"
+        );
         self.identity = Some(boot.body.clone());
         for (ch, v) in self.spec.volts.iter().enumerate() {
-            host.chip.board().set_adc_voltage(ch as u8, *v).expect("ADC channel");
+            host.chip
+                .board()
+                .set_adc_voltage(ch as u8, *v)
+                .expect("ADC channel");
         }
     }
     fn refused(&mut self, rng: &mut Rng) -> (Body, ErrorCode) {
         let adc = u64::from(self.spec.adc_channels);
         let pins = self.spec.pins as u64;
-        let bad_pin = |rng: &mut Rng| if rng.below(2) == 0 { rng.below(2) as u8 } else { (pins + rng.below(256 - pins)) as u8 };
+        let bad_pin = |rng: &mut Rng| {
+            if rng.below(2) == 0 {
+                rng.below(2) as u8
+            } else {
+                (pins + rng.below(256 - pins)) as u8
+            }
+        };
         let body = match rng.below(14) {
-            12 => return (Body::QTableRead { offset: rng.below(1_000) as u16, len: rng.below(33) as u8 }, ErrorCode::UnknownMessage),
+            12 => {
+                return (
+                    Body::QTableRead {
+                        offset: rng.below(1_000) as u16,
+                        len: rng.below(33) as u8,
+                    },
+                    ErrorCode::UnknownMessage,
+                );
+            }
             13 => return (Body::PolicySave, ErrorCode::UnknownMessage),
-            0 => Body::SetPinMode { pin: bad_pin(rng), mode: PinMode::Output },
-            1 => Body::DigitalWrite { pin: bad_pin(rng), high: rng.below(2) == 0 },
+            0 => Body::SetPinMode {
+                pin: bad_pin(rng),
+                mode: PinMode::Output,
+            },
+            1 => Body::DigitalWrite {
+                pin: bad_pin(rng),
+                high: rng.below(2) == 0,
+            },
             2 => Body::DigitalRead { pin: bad_pin(rng) },
-            3 => Body::AnalogRead { channel: (adc + rng.below(256 - adc)) as u8 },
-            4 => Body::AnalogWrite { pin: 5, value: 256 + rng.below(65_280) as u16 },
-            5 => Body::ReportAnalog { channel: (adc + rng.below(256 - adc)) as u8, enable: true },
-            6 => Body::ReportDigital { port: self.spec.ports + rng.below(256 - u64::from(self.spec.ports)) as u8, enable: true },
-            7 => Body::SamplingInterval { interval_ms: rng.below(u64::from(self.spec.min_interval_ms)) as u16 },
-            8 => Body::ServoWrite { pin: 2 + rng.below(18) as u8, value: ServoValue::Angle(181 + rng.below(75) as u8) },
-            9 => Body::ServoConfig { pin: 9, min_pulse_us: 2_000 + rng.below(1_000) as u16, max_pulse_us: 1_000 },
-            10 => Body::Act { action: 4 + rng.below(252) as u8 },
-            _ => Body::SetPinMode { pin: 2 + rng.below(12) as u8, mode: PinMode::Analog },
+            3 => Body::AnalogRead {
+                channel: (adc + rng.below(256 - adc)) as u8,
+            },
+            4 => Body::AnalogWrite {
+                pin: 5,
+                value: 256 + rng.below(65_280) as u16,
+            },
+            5 => Body::ReportAnalog {
+                channel: (adc + rng.below(256 - adc)) as u8,
+                enable: true,
+            },
+            6 => Body::ReportDigital {
+                port: self.spec.ports + rng.below(256 - u64::from(self.spec.ports)) as u8,
+                enable: true,
+            },
+            7 => Body::SamplingInterval {
+                interval_ms: rng.below(u64::from(self.spec.min_interval_ms)) as u16,
+            },
+            8 => Body::ServoWrite {
+                pin: 2 + rng.below(18) as u8,
+                value: ServoValue::Angle(181 + rng.below(75) as u8),
+            },
+            9 => Body::ServoConfig {
+                pin: 9,
+                min_pulse_us: 2_000 + rng.below(1_000) as u16,
+                max_pulse_us: 1_000,
+            },
+            10 => Body::Act {
+                action: 4 + rng.below(252) as u8,
+            },
+            _ => Body::SetPinMode {
+                pin: 2 + rng.below(12) as u8,
+                mode: PinMode::Analog,
+            },
         };
         (body, ErrorCode::OutOfRange)
     }
     fn checked(&mut self, rng: &mut Rng) -> Body {
         match rng.below(7) {
             6 => self.state_request(rng),
-            0 => Body::Ping { host_time_us: rng.next_u64() as u32 },
+            0 => Body::Ping {
+                host_time_us: rng.next_u64() as u32,
+            },
             1 => Body::IdentityRequest,
-            2 => Body::AnalogRead { channel: rng.below(self.spec.volts.len() as u64) as u8 },
+            2 => Body::AnalogRead {
+                channel: rng.below(self.spec.volts.len() as u64) as u8,
+            },
             3 => Body::Observe,
-            4 => Body::DigitalRead { pin: self.spec.read_pin },
+            4 => Body::DigitalRead {
+                pin: self.spec.read_pin,
+            },
             _ => Body::CapabilityQuery,
         }
     }
     fn on_checked(&mut self, seq: u8, body: &Body) -> Expect {
         let exact = |b| Expect::Exact(Envelope { seq, body: b });
         match *body {
-            Body::SetPinMode { pin, mode: PinMode::Servo } => {
+            Body::SetPinMode {
+                pin,
+                mode: PinMode::Servo,
+            } => {
                 if self.servos.contains(&pin) {
                     exact(Body::Ack)
                 } else if self.servos.len() < self.spec.servo_slots {
                     self.servos.push(pin);
                     exact(Body::Ack)
                 } else {
-                    exact(Body::Error { code: ErrorCode::Busy })
+                    exact(Body::Error {
+                        code: ErrorCode::Busy,
+                    })
                 }
             }
-            Body::SetPinMode { pin, mode: PinMode::Output } => {
+            Body::SetPinMode {
+                pin,
+                mode: PinMode::Output,
+            } => {
                 self.servos.retain(|p| *p != pin);
                 exact(Body::Ack)
             }
-            Body::ServoWrite { pin, value: ServoValue::Micros(_) } => {
-                if self.servos.contains(&pin) { exact(Body::Ack) } else { exact(Body::Error { code: ErrorCode::OutOfRange }) }
+            Body::ServoWrite {
+                pin,
+                value: ServoValue::Micros(_),
+            } => {
+                if self.servos.contains(&pin) {
+                    exact(Body::Ack)
+                } else {
+                    exact(Body::Error {
+                        code: ErrorCode::OutOfRange,
+                    })
+                }
             }
             Body::Act { action } if self.spec.robot == "qbert" => {
                 let deg = if action % 2 == 0 { 120 } else { 60 };
@@ -200,17 +297,27 @@ impl Model for IoServer {
             // checked): the expectation carries them.
             Body::Observe if self.spec.robot == "qbert" => Expect::Reply(
                 seq,
-                Body::Observation { sensors: self.joints.iter().copied().collect(), encoders: Default::default(), millis: 0 },
+                Body::Observation {
+                    sensors: self.joints.iter().copied().collect(),
+                    encoders: Default::default(),
+                    millis: 0,
+                },
             ),
             _ => Expect::Reply(seq, body.clone()),
         }
     }
     fn unplanned(&mut self, payload: &[u8]) -> Expect {
         match firmware_lib_decode(payload) {
-            Err((seq, code)) => Expect::Exact(Envelope { seq, body: Body::Error { code } }),
-            Ok(env) if unknown_to_io_server(&env.body) => {
-                Expect::Exact(Envelope { seq: env.seq, body: Body::Error { code: ErrorCode::UnknownMessage } })
-            }
+            Err((seq, code)) => Expect::Exact(Envelope {
+                seq,
+                body: Body::Error { code },
+            }),
+            Ok(env) if unknown_to_io_server(&env.body) => Expect::Exact(Envelope {
+                seq: env.seq,
+                body: Body::Error {
+                    code: ErrorCode::UnknownMessage,
+                },
+            }),
             Ok(env) => Expect::Any(env.seq),
         }
     }
@@ -220,7 +327,9 @@ impl Model for IoServer {
         firmware_lib_decode(payload).is_ok_and(|env| !unknown_to_io_server(&env.body))
     }
     fn indexes(&self) -> &[u8] {
-        &[0, 2, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 18, 19, 21, 23, 31]
+        &[
+            0, 2, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 18, 19, 21, 23, 31,
+        ]
     }
     fn check(&mut self, got: &Envelope, want: &Expect) {
         match want {
@@ -233,7 +342,9 @@ impl Model for IoServer {
         }
     }
     fn input_lost(&self, chip: &Chip) -> u64 {
-        COUNTER_UART_LOSSES.map(|i| u64::from(chip.c_u16("counters", i as u32).unwrap_or(0))).sum()
+        COUNTER_UART_LOSSES
+            .map(|i| u64::from(chip.c_u16("counters", i as u32).unwrap_or(0)))
+            .sum()
     }
     fn is_report(&mut self, _got: &Envelope) -> bool {
         false
@@ -241,19 +352,36 @@ impl Model for IoServer {
     fn finish(&mut self, host: &mut Host, seq: u8, tally: &Tally) -> String {
         host.run(self.spec.byte_cycles * 200);
         let max = 2_000 * self.spec.byte_cycles;
-        let Body::RewardStats { sums, total_minutes, .. } = host.request(self, seq, Body::RewardStatsRead { first_minute: 0 }, max)
+        let Body::RewardStats {
+            sums,
+            total_minutes,
+            ..
+        } = host.request(self, seq, Body::RewardStatsRead { first_minute: 0 }, max)
         else {
             panic!("no counters")
         };
         let c: Vec<u16> = sums.iter().map(|s| *s as u16).collect();
-        assert!(usize::from(total_minutes) > COUNTER_UART_LOSSES.end - 1, "counters: {c:?}");
+        assert!(
+            usize::from(total_minutes) > COUNTER_UART_LOSSES.end - 1,
+            "counters: {c:?}"
+        );
         for (code, &want) in tally.errors.iter().enumerate() {
-            assert_eq!(c[code], want as u16, "counter of ErrorCode {code}: device {c:?}, host {tally:?}");
+            assert_eq!(
+                c[code], want as u16,
+                "counter of ErrorCode {code}: device {c:?}, host {tally:?}"
+            );
         }
         assert_eq!(c[COUNTER_EMPTY], tally.empty as u16, "empty frames");
-        assert_eq!(&c[COUNTER_UART_LOSSES], &[0, 0, 0], "UART losses (ring full, overrun, frame error)");
+        assert_eq!(
+            &c[COUNTER_UART_LOSSES],
+            &[0, 0, 0],
+            "UART losses (ring full, overrun, frame error)"
+        );
         if let Some(boots) = host.chip.c_global("io_boots", 0) {
-            assert_eq!(boots, 1, "main started again: the program restarted without a power cycle");
+            assert_eq!(
+                boots, 1,
+                "main started again: the program restarted without a power cycle"
+            );
         }
         format!("the device's counters (RewardStatsRead) equal the host's: {c:?}")
     }
@@ -264,9 +392,18 @@ impl IoServer {
         let full = self.spec.adc_full;
         let counts = |v: f64| v / 5.0 * full;
         match (req, rep) {
-            (Body::Ping { host_time_us }, Body::Pong { host_time_us: h, device_time_us }) => {
+            (
+                Body::Ping { host_time_us },
+                Body::Pong {
+                    host_time_us: h,
+                    device_time_us,
+                },
+            ) => {
                 assert_eq!(h, host_time_us);
-                assert!(device_time_us.wrapping_sub(self.last_device_us) < 1 << 31, "device time went back");
+                assert!(
+                    device_time_us.wrapping_sub(self.last_device_us) < 1 << 31,
+                    "device time went back"
+                );
                 self.last_device_us = *device_time_us;
             }
             (Body::IdentityRequest, id) => assert_eq!(Some(id), self.identity.as_ref()),
@@ -278,16 +415,33 @@ impl IoServer {
             (Body::AnalogRead { channel }, Body::AnalogValue { channel: c, value }) => {
                 assert_eq!(c, channel);
                 let want = counts(self.spec.volts[usize::from(*channel)]);
-                assert!((f64::from(*value) - want).abs() <= 1.0, "ADC{channel}: {value}");
+                assert!(
+                    (f64::from(*value) - want).abs() <= 1.0,
+                    "ADC{channel}: {value}"
+                );
             }
-            (Body::Observation { sensors: joints, .. }, Body::Observation { sensors, encoders, millis }) => {
+            (
+                Body::Observation {
+                    sensors: joints, ..
+                },
+                Body::Observation {
+                    sensors,
+                    encoders,
+                    millis,
+                },
+            ) => {
                 assert_eq!(sensors, joints, "qbert's joints");
                 assert!(*millis >= self.last_millis, "millis went back");
                 self.last_millis = *millis;
                 assert_eq!(encoders.len(), self.spec.encoders);
                 assert!(encoders.iter().all(|&e| e == 0), "encoders {encoders:?}");
             }
-            (Body::Observe, Body::Observation { sensors, encoders, .. }) => {
+            (
+                Body::Observe,
+                Body::Observation {
+                    sensors, encoders, ..
+                },
+            ) => {
                 {
                     assert_eq!(sensors.len(), 4);
                     for (s, v) in sensors.iter().zip(self.spec.volts) {
@@ -297,8 +451,12 @@ impl IoServer {
                 assert_eq!(encoders.len(), self.spec.encoders);
                 assert!(encoders.iter().all(|&e| e == 0), "encoders {encoders:?}");
             }
-            (Body::DigitalRead { pin }, Body::DigitalValue { pin: p, high }) => assert_eq!((p, high), (pin, &false)),
-            (Body::CapabilityQuery, Body::CapabilityReply { pin_modes }) => assert_eq!(pin_modes.len(), self.spec.pins),
+            (Body::DigitalRead { pin }, Body::DigitalValue { pin: p, high }) => {
+                assert_eq!((p, high), (pin, &false))
+            }
+            (Body::CapabilityQuery, Body::CapabilityReply { pin_modes }) => {
+                assert_eq!(pin_modes.len(), self.spec.pins)
+            }
             _ => panic!("{rep:?} in reply to {req:?}"),
         }
     }

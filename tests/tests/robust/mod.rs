@@ -53,11 +53,17 @@ pub enum Wire {
 
 /// Frames per image for this run.
 pub fn frames() -> u64 {
-    std::env::var("TETHER_ROBUST_FRAMES").ok().and_then(|v| v.replace('_', "").parse().ok()).unwrap_or(DEFAULT_FRAMES)
+    std::env::var("TETHER_ROBUST_FRAMES")
+        .ok()
+        .and_then(|v| v.replace('_', "").parse().ok())
+        .unwrap_or(DEFAULT_FRAMES)
 }
 
 fn seed() -> u64 {
-    std::env::var("TETHER_ROBUST_SEED").ok().and_then(|v| v.parse().ok()).unwrap_or(DEFAULT_SEED)
+    std::env::var("TETHER_ROBUST_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(DEFAULT_SEED)
 }
 
 /// Runs the harness on `firmware/images/<image>` spoken to over `wire`; panics on the first failure.
@@ -66,8 +72,12 @@ pub fn run(image: &str, wire: Wire) {
     let seed = seed();
     let chip = Chip::load(image);
     let (chip, summary) = match wire {
-        Wire::IoServer(spec) => drive_tether(chip, &mut io_server::IoServer::new(spec), frames, seed),
-        Wire::CompactQ(spec) => drive_tether(chip, &mut compact_q::CompactQ::new(spec), frames, seed),
+        Wire::IoServer(spec) => {
+            drive_tether(chip, &mut io_server::IoServer::new(spec), frames, seed)
+        }
+        Wire::CompactQ(spec) => {
+            drive_tether(chip, &mut compact_q::CompactQ::new(spec), frames, seed)
+        }
         Wire::CrawlerQ => drive_tether(chip, &mut crawler_q::CrawlerQ::default(), frames, seed),
         Wire::Firmata => firmata::drive(chip, frames, seed),
         Wire::Quiet(spec) => {
@@ -82,13 +92,24 @@ pub fn run(image: &str, wire: Wire) {
         let mut chip = chip;
         chip.board().seconds()
     };
-    println!("{image} (seed {seed:#x}): {summary}; {health}; emulated UART losses {dropped:?}; {seconds:.1} emulated s");
+    println!(
+        "{image} (seed {seed:#x}): {summary}; {health}; emulated UART losses {dropped:?}; {seconds:.1} emulated s"
+    );
 }
 
-fn drive_tether(chip: Chip, model: &mut dyn tether::Model, frames: u64, seed: u64) -> (Chip, String) {
+fn drive_tether(
+    chip: Chip,
+    model: &mut dyn tether::Model,
+    frames: u64,
+    seed: u64,
+) -> (Chip, String) {
     let mut host = tether::Host::new(chip);
     let summary = tether::drive(&mut host, model, frames, seed);
-    assert_eq!(host.chip.uart_dropped().1, 0, "UART input the emulated receiver refused");
+    assert_eq!(
+        host.chip.uart_dropped().1,
+        0,
+        "UART input the emulated receiver refused"
+    );
     (host.chip, summary)
 }
 

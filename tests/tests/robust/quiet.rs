@@ -65,9 +65,13 @@ pub fn drive(chip: &mut Chip, spec: &QuietSpec, frames: u64, seed: u64) -> Strin
         bytes += noise.len() as u64;
         chip.board().push_uart_input(&noise);
         let pin = spec.inputs[rng.below(spec.inputs.len() as u64) as usize];
-        chip.board().set_pin(pin, rng.below(2) == 0).expect("an input pin");
+        chip.board()
+            .set_pin(pin, rng.below(2) == 0)
+            .expect("an input pin");
         let ch = rng.below(u64::from(spec.adc_channels)) as u8;
-        chip.board().set_adc_voltage(ch, rng.unit() * 5.0).expect("an ADC channel");
+        chip.board()
+            .set_adc_voltage(ch, rng.unit() * 5.0)
+            .expect("an ADC channel");
         let end = chip.cycles() + noise.len() as u64 * spec.byte_cycles;
         chip.run_until(end);
         edges.clear();
@@ -83,12 +87,18 @@ pub fn drive(chip: &mut Chip, spec: &QuietSpec, frames: u64, seed: u64) -> Strin
             let one: Vec<u64> = intervals.drain(..spec.toggles_per_loop).collect();
             match &reference {
                 None => reference = Some(one),
-                Some(r) => assert_eq!(&one, r, "unit {unit}: loop {loops} timed differently: the program was disturbed"),
+                Some(r) => assert_eq!(
+                    &one, r,
+                    "unit {unit}: loop {loops} timed differently: the program was disturbed"
+                ),
             }
             loops += 1;
         }
     }
-    assert!(loops > 10 || frames < 1_000, "only {loops} loops of the marker");
+    assert!(
+        loops > 10 || frames < 1_000,
+        "only {loops} loops of the marker"
+    );
     let _ = chip.board().uart_input_pending();
     format!(
         "{frames} pieces of line noise ({bytes} bytes on RX, the USART off), random levels on {} input pins and voltages on \

@@ -14,7 +14,9 @@
 use std::collections::VecDeque;
 
 use tether_emulator::rng::Rng;
-use tether_protocol::{Body, Decoder, Envelope, ErrorCode, FrameError, HostDecoder, MAX_FRAME, encode, encode_raw};
+use tether_protocol::{
+    Body, Decoder, Envelope, ErrorCode, FrameError, HostDecoder, MAX_FRAME, encode, encode_raw,
+};
 
 use super::chip::Chip;
 
@@ -119,7 +121,13 @@ pub struct Host {
 impl Host {
     /// The host of `chip`.
     pub fn new(chip: Chip) -> Self {
-        Self { chip, decoder: HostDecoder::new(), inbox: VecDeque::new(), bytes_out: 0, out: Vec::new() }
+        Self {
+            chip,
+            decoder: HostDecoder::new(),
+            inbox: VecDeque::new(),
+            bytes_out: 0,
+            out: Vec::new(),
+        }
     }
 
     /// Takes UART output off the board.
@@ -160,10 +168,19 @@ impl Host {
     /// Sends `body` with `seq` and returns the reply (reports the model steps over are dropped).
     pub fn request(&mut self, model: &mut dyn Model, seq: u8, body: Body, max: u64) -> Body {
         let mut wire = [0u8; MAX_FRAME];
-        let n = encode(&Envelope { seq, body: body.clone() }, &mut wire).expect("a request encodes");
+        let n = encode(
+            &Envelope {
+                seq,
+                body: body.clone(),
+            },
+            &mut wire,
+        )
+        .expect("a request encodes");
         self.send_raw(&wire[..n]);
         loop {
-            let got = self.wait_frame(max, 4 * model.byte_cycles()).unwrap_or_else(|| panic!("no reply to {body:?}"));
+            let got = self
+                .wait_frame(max, 4 * model.byte_cycles())
+                .unwrap_or_else(|| panic!("no reply to {body:?}"));
             let env = got.unwrap_or_else(|e| panic!("reply to {body:?} undecodable: {e}"));
             if model.is_report(&env) {
                 continue;
@@ -243,7 +260,14 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
             1 => {
                 tally.corrupted += 1;
                 let body = model.checked(&mut rng);
-                let n = encode(&Envelope { seq, body: body.clone() }, &mut wire).expect("encodes");
+                let n = encode(
+                    &Envelope {
+                        seq,
+                        body: body.clone(),
+                    },
+                    &mut wire,
+                )
+                .expect("encodes");
                 // A 0x00 inserted in front leaves the frame whole: then its reply is checked too.
                 planned = Some((seq, body, Plan::Checked));
                 corrupt(&mut rng, &wire[..n])
@@ -263,7 +287,13 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
                     p[1] = rng.next_u64() as u8;
                 }
                 let n = rng.below(buf.min(40) - 6) as usize;
-                p.extend((0..n).map(|_| if rng.below(3) == 0 { rng.next_u64() as u8 | 0x80 } else { rng.next_u64() as u8 }));
+                p.extend((0..n).map(|_| {
+                    if rng.below(3) == 0 {
+                        rng.next_u64() as u8 | 0x80
+                    } else {
+                        rng.next_u64() as u8
+                    }
+                }));
                 let mut guard = 0;
                 while model.changes_state(&p) {
                     p.push(1);
@@ -276,27 +306,49 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
             4 => {
                 tally.refused += 1;
                 let (body, code) = model.refused(&mut rng);
-                let n = encode(&Envelope { seq, body: body.clone() }, &mut wire).expect("encodes");
+                let n = encode(
+                    &Envelope {
+                        seq,
+                        body: body.clone(),
+                    },
+                    &mut wire,
+                )
+                .expect("encodes");
                 planned = Some((seq, body, Plan::Refused(code)));
                 wire[..n].to_vec()
             }
             _ => {
                 tally.checked += 1;
                 let body = model.checked(&mut rng);
-                let n = encode(&Envelope { seq, body: body.clone() }, &mut wire).expect("encodes");
+                let n = encode(
+                    &Envelope {
+                        seq,
+                        body: body.clone(),
+                    },
+                    &mut wire,
+                )
+                .expect("encodes");
                 planned = Some((seq, body, Plan::Checked));
                 wire[..n].to_vec()
             }
         };
-        let pieces: Vec<&[u8]> =
-            if model.piecewise() { bytes.split_inclusive(|&b| b == 0).collect() } else { vec![&bytes[..]] };
+        let pieces: Vec<&[u8]> = if model.piecewise() {
+            bytes.split_inclusive(|&b| b == 0).collect()
+        } else {
+            vec![&bytes[..]]
+        };
         for piece in pieces {
             // Predict the replies from the same decoder the device runs.
             for &b in piece {
-                let Some(result) = mirror.push(b) else { continue };
+                let Some(result) = mirror.push(b) else {
+                    continue;
+                };
                 let want = match result {
                     Err(e) => match e.code() {
-                        Some(code) => Expect::Exact(Envelope { seq: 0, body: Body::Error { code } }),
+                        Some(code) => Expect::Exact(Envelope {
+                            seq: 0,
+                            body: Body::Error { code },
+                        }),
                         None => {
                             tally.empty += 1;
                             continue;
@@ -305,22 +357,31 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
                     Ok(payload) => {
                         let env = tether_protocol::decode_payload(&payload).ok();
                         match (&planned, env) {
-                            (Some((ps, body, plan)), Some(env)) if *ps == env.seq && *body == env.body => match plan {
-                                Plan::Refused(code) => {
-                                    Expect::Exact(Envelope { seq: env.seq, body: Body::Error { code: *code } })
-                                }
-                                Plan::Checked => {
-                                    if corrupting {
-                                        tally.corrupted_whole += 1;
+                            (Some((ps, body, plan)), Some(env))
+                                if *ps == env.seq && *body == env.body =>
+                            {
+                                match plan {
+                                    Plan::Refused(code) => Expect::Exact(Envelope {
+                                        seq: env.seq,
+                                        body: Body::Error { code: *code },
+                                    }),
+                                    Plan::Checked => {
+                                        if corrupting {
+                                            tally.corrupted_whole += 1;
+                                        }
+                                        model.on_checked(env.seq, &env.body)
                                     }
-                                    model.on_checked(env.seq, &env.body)
                                 }
-                            },
+                            }
                             _ => model.unplanned(&payload),
                         }
                     }
                 };
-                if let Expect::Exact(Envelope { body: Body::Error { code }, .. }) = &want {
+                if let Expect::Exact(Envelope {
+                    body: Body::Error { code },
+                    ..
+                }) = &want
+                {
                     tally.errors[*code as usize] += 1;
                 }
                 if let Expect::Any(_) = want {
@@ -337,7 +398,9 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
             }
             burst_before = false;
             // Every byte taken and every reply in, within the bound: a hang fails here.
-            let bound = (piece.len() as u64 + 8) * byte + 64 * byte * (expected.len() as u64 + 1) + host.chip.board().cycle_hz() / 4;
+            let bound = (piece.len() as u64 + 8) * byte
+                + 64 * byte * (expected.len() as u64 + 1)
+                + host.chip.board().cycle_hz() / 4;
             let deadline = host.chip.cycles() + bound;
             let mut got;
             let step = 2 * byte;
@@ -358,28 +421,57 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
             host.run(step);
             take_reports(host, model);
             let lost = model.input_lost(&host.chip);
-            assert_eq!(lost, 0, "{}: unit {unit}: the firmware lost {lost} received bytes around {piece:02x?}", host.chip.name);
+            assert_eq!(
+                lost, 0,
+                "{}: unit {unit}: the firmware lost {lost} received bytes around {piece:02x?}",
+                host.chip.name
+            );
             while let Some(got) = host.inbox.pop_front() {
-                let env = got.unwrap_or_else(|e| panic!("{}: unit {unit}: an undecodable reply ({e})", host.chip.name));
+                let env = got.unwrap_or_else(|e| {
+                    panic!(
+                        "{}: unit {unit}: an undecodable reply ({e})",
+                        host.chip.name
+                    )
+                });
                 if model.is_report(&env) {
                     continue;
                 }
-                let want = expected
-                    .pop_front()
-                    .unwrap_or_else(|| panic!("{}: unit {unit}: unasked frame {env:?} (a reset?)", host.chip.name));
-                let checked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| model.check(&env, &want)));
+                let want = expected.pop_front().unwrap_or_else(|| {
+                    panic!(
+                        "{}: unit {unit}: unasked frame {env:?} (a reset?)",
+                        host.chip.name
+                    )
+                });
+                let checked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    model.check(&env, &want)
+                }));
                 if checked.is_err() {
-                    panic!("{}: unit {unit}: {env:?} does not answer as {want:?} after {piece:02x?}", host.chip.name);
+                    panic!(
+                        "{}: unit {unit}: {env:?} does not answer as {want:?} after {piece:02x?}",
+                        host.chip.name
+                    );
                 }
                 tally.replies += 1;
             }
-            assert!(expected.is_empty(), "{}: unit {unit}: replies missing: {expected:?}", host.chip.name);
+            assert!(
+                expected.is_empty(),
+                "{}: unit {unit}: replies missing: {expected:?}",
+                host.chip.name
+            );
         }
     }
     let counts = model.finish(host, seq.wrapping_add(1), &tally);
-    for code in [ErrorCode::BadCrc, ErrorCode::Undecodable, ErrorCode::UnknownMessage, ErrorCode::OutOfRange, ErrorCode::TooLong]
-    {
-        assert!(tally.errors[code as usize] > 0 || frames < 1_000, "no {code:?} in the stream");
+    for code in [
+        ErrorCode::BadCrc,
+        ErrorCode::Undecodable,
+        ErrorCode::UnknownMessage,
+        ErrorCode::OutOfRange,
+        ErrorCode::TooLong,
+    ] {
+        assert!(
+            tally.errors[code as usize] > 0 || frames < 1_000,
+            "no {code:?} in the stream"
+        );
     }
     format!(
         "{frames} units ({} sent hard on the previous one): {} random, {} corrupted ({} whole after all), {} oversize, \
@@ -444,7 +536,9 @@ fn corrupt(rng: &mut Rng, frame: &[u8]) -> Vec<u8> {
 
 /// Variant indexes of the host-to-device messages (firmware/lib/tether_msg_req.c's
 /// `tether_kind_is_request`).
-const REQUEST_KINDS: [u64; 21] = [0, 2, 6, 7, 8, 10, 11, 13, 14, 16, 17, 18, 19, 21, 23, 25, 26, 27, 28, 29, 31];
+const REQUEST_KINDS: [u64; 21] = [
+    0, 2, 6, 7, 8, 10, 11, 13, 14, 16, 17, 18, 19, 21, 23, 25, 26, 27, 28, 29, 31,
+];
 /// Indexes past the message set.
 const BODY_VARIANTS: u64 = 33;
 
@@ -472,5 +566,6 @@ pub fn firmware_lib_decode(payload: &[u8]) -> Result<Envelope, (u8, ErrorCode)> 
     if index >= BODY_VARIANTS || !REQUEST_KINDS.contains(&index) {
         return Err((seq, ErrorCode::UnknownMessage));
     }
-    tether_protocol::decode_payload(payload).map_err(|e| (seq, e.code().unwrap_or(ErrorCode::Undecodable)))
+    tether_protocol::decode_payload(payload)
+        .map_err(|e| (seq, e.code().unwrap_or(ErrorCode::Undecodable)))
 }
