@@ -231,6 +231,8 @@ pub fn drive(chip: Chip, frames: u64, seed: u64) -> (Chip, String) {
     let (mut random, mut corrupted, mut oversize, mut refused, mut probes) =
         (0u64, 0u64, 0u64, 0u64, 0u64);
     let mut bytes_in = 0u64;
+    // The longest a query waited for its reply, in cycles.
+    let mut longest = 0u64;
     for unit in 0..frames {
         let piece: Vec<u8> = match rng.below(4) {
             0 => {
@@ -279,7 +281,9 @@ pub fn drive(chip: Chip, frames: u64, seed: u64) -> (Chip, String) {
         // and a quarter second.
         let bound = (piece.len() as u64 + 200) * BYTE_CYCLES + second / 4;
         let mut check = |m: &Message| allowed.check(m);
+        let asked_at = host.chip.cycles();
         let answered = host.wait_for(bound, &want, &mut check);
+        longest = longest.max(host.chip.cycles() - asked_at);
         assert!(
             answered,
             "io-server-firmata: unit {unit}: no {want:?} within {bound} cycles after {piece:02x?}"
@@ -328,8 +332,11 @@ pub fn drive(chip: Chip, frames: u64, seed: u64) -> (Chip, String) {
     let summary = format!(
         "{frames} units: {random} random, {corrupted} corrupted queries, {oversize} oversize sysex, {refused} out of range or \
          not implemented, each followed by a checked query ({probes}, all answered exactly); {} other messages, all well-formed \
-         and possible; {bytes_in} hostile bytes in, {} bytes out; uart.c's dropped count {dropped:?}",
-        allowed.unasked, host.bytes_out
+         and possible; the longest wait for a reply {longest} cycles ({:.1} ms); {bytes_in} hostile bytes in, {} bytes out; \
+         uart.c's dropped count {dropped:?}",
+        allowed.unasked,
+        longest as f64 * 1e3 / second as f64,
+        host.bytes_out
     );
     (host.chip, summary)
 }

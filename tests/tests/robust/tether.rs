@@ -243,6 +243,8 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
     let mut burst_before = false;
     let mut wire = [0u8; MAX_FRAME];
     let buf = model.decoder_buf() as u64;
+    // The longest a piece waited for all its replies, in cycles.
+    let mut longest = 0u64;
 
     for unit in 0..frames {
         seq = seq.wrapping_add(1);
@@ -401,7 +403,8 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
             let bound = (piece.len() as u64 + 8) * byte
                 + 64 * byte * (expected.len() as u64 + 1)
                 + host.chip.board().cycle_hz() / 4;
-            let deadline = host.chip.cycles() + bound;
+            let sent_at = host.chip.cycles();
+            let deadline = sent_at + bound;
             let mut got;
             let step = 2 * byte;
             loop {
@@ -418,6 +421,7 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
                 );
                 host.run(step);
             }
+            longest = longest.max(host.chip.cycles() - sent_at);
             host.run(step);
             take_reports(host, model);
             let lost = model.input_lost(&host.chip);
@@ -477,7 +481,7 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
         "{frames} units ({} sent hard on the previous one): {} random, {} corrupted ({} whole after all), {} oversize, \
          {} random payloads with a good CRC, {} refused, {} checked; {} replies checked ({} by seq only), {} bytes out; \
          Error replies predicted: bad CRC {}, undecodable {}, unknown {}, out of range {}, busy {}, too long {}; \
-         empty frames {}; {counts}",
+         empty frames {}; the longest wait for a piece's replies {longest} cycles ({:.1} ms); {counts}",
         tally.bursts,
         tally.random,
         tally.corrupted,
@@ -496,6 +500,7 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
         tally.errors[4],
         tally.errors[5],
         tally.empty,
+        longest as f64 * 1e3 / host.chip.board().cycle_hz() as f64,
     )
 }
 
