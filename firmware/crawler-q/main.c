@@ -14,7 +14,10 @@
  * are bytes of the table (int32 little-endian cells, row-major by state;
  * `offset` and `total` count bytes, total = 64), 32 bytes a frame.  The host
  * may also ask: IdentityRequest, Ping, QTableRead {offset, len <= 32} (bytes,
- * as above), LearnStop (exploit now); anything else gets Error.
+ * as above), LearnStop (exploit now), RewardStatsRead (the error counters,
+ * as io-server answers it: RewardStats { first_minute = i, total_minutes =
+ * COUNTER_COUNT, sums = counters i.. (u16 bits as i16) }, counters.h);
+ * anything else gets Error.
  *
  * Pins are robots/qbert.h's: servos on D9 / D10 (Timer1, io-server's
  * servo.c), the encoder's A on D2 (INT0) and B on D3 (encoder.c's
@@ -33,6 +36,7 @@
 #include <stdint.h>
 
 #include "clock.h"
+#include "counters.h"
 #include "encoder.h"
 #include "learner.h"
 #include "pins.h"
@@ -143,10 +147,25 @@ static void report_table(void)
 
 static void send_error(uint8_t seq, uint8_t code)
 {
+    counter_inc(code);
     rep.seq = seq;
     rep.kind = TETHER_ERROR;
     rep.u.error.code = code;
     send_rep();
+}
+
+static void counters_reply(uint16_t first)
+{
+    uint8_t i;
+    tether_reward_stats_t *r = &rep.u.reward_stats;
+    rep.kind = TETHER_REWARD_STATS;
+    r->first_minute = first;
+    r->total_minutes = COUNTER_COUNT;
+    r->count = 0;
+    for (i = 0; i < TETHER_REWARD_STATS_CAP && first + i < COUNTER_COUNT; i++) {
+        r->sums[i] = (int16_t)counter_get((uint8_t)(first + i));
+        r->count++;
+    }
 }
 
 static void handle_frame(void)
@@ -160,6 +179,7 @@ static void handle_frame(void)
     }
     switch (req.kind) {
     case TETHER_IDENTITY_REQUEST:
+        counter_inc(COUNTER_REQUESTS_OK);
         send_identity(req.seq);
         return;
     case TETHER_PING:
@@ -180,10 +200,14 @@ static void handle_frame(void)
         learning = 0u;
         rep.kind = TETHER_ACK;
         break;
+    case TETHER_REWARD_STATS_READ:
+        counters_reply(req.u.reward_stats_read.first_minute);
+        break;
     default:
         send_error(req.seq, TETHER_CODE_UNKNOWN_MESSAGE);
         return;
     }
+    counter_inc(COUNTER_REQUESTS_OK);
     rep.seq = req.seq;
     send_rep();
 }
@@ -195,8 +219,9 @@ static void poll_uart(void)
         tether_err_t r = tether_stream_feed(&rx, b);
         if (r == TETHER_OK) {
             handle_frame();
-        } else if (r != TETHER_MORE && r != TETHER_ERR_EMPTY
-                   && tether_err_code(r) != TETHER_CODE_NONE) {
+        } else if (r == TETHER_ERR_EMPTY) {
+            counter_inc(COUNTER_EMPTY_FRAME);
+        } else if (r != TETHER_MORE && tether_err_code(r) != TETHER_CODE_NONE) {
             send_error(0, tether_err_code(r));
         }
     }

@@ -1,14 +1,15 @@
 //! The model of crawler-q (firmware/crawler-q/main.c): it learns on its own, one action every 723 ms,
 //! and sends its Q-table unasked (two QTableChunk reports of 32 bytes, with their own seq) every 4
 //! actions; it takes IdentityRequest, Ping, QTableRead (bytes of the 64-byte table, at most 32) and
-//! LearnStop, and answers anything else with Error(UnknownMessage), a bad frame as io-server does. It
-//! keeps no error counters of its own; io-server's uart.c, which it reuses, counts the UART's losses in
-//! `counters` (ring full, overrun, frame error), and those must stay 0.
+//! LearnStop and RewardStatsRead (io-server's error counters, counters.h, which it shares), and answers
+//! anything else with Error(UnknownMessage), a bad frame as io-server does. Its counters, read at the
+//! end, must equal what the stream injected, and its UART losses stay 0 throughout.
 
 use tether_emulator::rng::Rng;
 use tether_protocol::{Body, Envelope, ErrorCode, PinMode};
 
 use super::chip::Chip;
+use super::io_server::{COUNTERS, check_counters};
 use super::tether::{Expect, Host, Model, Tally, firmware_lib_decode};
 
 /// Bytes of the table (16 int32 cells).
@@ -50,6 +51,7 @@ fn reply_to(seq: u8, body: &Body) -> Expect {
             seq,
             body: Body::Ack,
         }),
+        Body::RewardStatsRead { .. } => Expect::Reply(seq, body.clone()),
         _ => Expect::Exact(Envelope {
             seq,
             body: Body::Error {
@@ -102,8 +104,9 @@ impl Model for CrawlerQ {
             4 => Body::Act {
                 action: rng.next_u64() as u8,
             },
-            5 => Body::RewardStatsRead {
-                first_minute: rng.next_u64() as u16,
+            5 => Body::ServoWrite {
+                pin: rng.next_u64() as u8,
+                value: tether_protocol::ServoValue::Angle(90),
             },
             6 => Body::PolicySave,
             _ => Body::Observe,
@@ -118,11 +121,14 @@ impl Model for CrawlerQ {
         (body, code)
     }
     fn checked(&mut self, rng: &mut Rng) -> Body {
-        match rng.below(3) {
+        match rng.below(4) {
             0 => Body::Ping {
                 host_time_us: rng.next_u64() as u32,
             },
             1 => Body::IdentityRequest,
+            2 => Body::RewardStatsRead {
+                first_minute: rng.below(14) as u16,
+            },
             // Below 32 bytes: a whole report is never mistaken for a reply.
             _ => {
                 let offset = rng.below(u64::from(TABLE_BYTES)) as u16;
@@ -173,6 +179,18 @@ impl Model for CrawlerQ {
                         self.last_us = *device_time_us;
                     }
                     (
+                        Body::RewardStatsRead { first_minute },
+                        Body::RewardStats {
+                            first_minute: f,
+                            total_minutes,
+                            sums,
+                        },
+                    ) => {
+                        assert_eq!((f, usize::from(*total_minutes)), (first_minute, COUNTERS));
+                        let n = COUNTERS.saturating_sub(usize::from(*first_minute));
+                        assert_eq!(sums.len(), n);
+                    }
+                    (
                         Body::QTableRead { offset, len },
                         Body::QTableChunk {
                             offset: o,
@@ -220,20 +238,14 @@ impl Model for CrawlerQ {
         self.reports += 1;
         true
     }
-    fn finish(&mut self, host: &mut Host, seq: u8, _tally: &Tally) -> String {
+    fn finish(&mut self, host: &mut Host, seq: u8, tally: &Tally) -> String {
         let max = 4_000 * BYTE_CYCLES;
         let id = host.request(self, seq, Body::IdentityRequest, max);
         assert_eq!(Some(&id), self.identity.as_ref(), "Identity at the end");
-        for i in UART_LOSS_COUNTERS {
-            assert_eq!(
-                host.chip.c_u16("counters", i),
-                Some(0),
-                "uart.c's counter {i} (UART losses)"
-            );
-        }
+        let counts = check_counters(host, self, seq.wrapping_add(1), tally, max);
         let learning = host.chip.c_global("learning", 0);
         format!(
-            "{} table reports stepped over (seqs in order); uart.c's loss counters 0; learning flag {learning:?}",
+            "{} table reports stepped over (seqs in order); {counts}; learning flag {learning:?}",
             self.reports
         )
     }

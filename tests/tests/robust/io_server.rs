@@ -70,6 +70,8 @@ pub const QBERT: IoServerSpec = IoServerSpec {
 /// Counter indexes of counters.h past the six ErrorCodes.
 const COUNTER_EMPTY: usize = 6;
 const COUNTER_UART_LOSSES: std::ops::Range<usize> = 7..10;
+/// Counters in counters.h (COUNTER_COUNT).
+pub const COUNTERS: usize = 11;
 
 /// The model.
 pub struct IoServer {
@@ -352,39 +354,50 @@ impl Model for IoServer {
     fn finish(&mut self, host: &mut Host, seq: u8, tally: &Tally) -> String {
         host.run(self.spec.byte_cycles * 200);
         let max = 2_000 * self.spec.byte_cycles;
-        let Body::RewardStats {
-            sums,
-            total_minutes,
-            ..
-        } = host.request(self, seq, Body::RewardStatsRead { first_minute: 0 }, max)
-        else {
-            panic!("no counters")
-        };
-        let c: Vec<u16> = sums.iter().map(|s| *s as u16).collect();
-        assert!(
-            usize::from(total_minutes) > COUNTER_UART_LOSSES.end - 1,
-            "counters: {c:?}"
-        );
-        for (code, &want) in tally.errors.iter().enumerate() {
-            assert_eq!(
-                c[code], want as u16,
-                "counter of ErrorCode {code}: device {c:?}, host {tally:?}"
-            );
-        }
-        assert_eq!(c[COUNTER_EMPTY], tally.empty as u16, "empty frames");
-        assert_eq!(
-            &c[COUNTER_UART_LOSSES],
-            &[0, 0, 0],
-            "UART losses (ring full, overrun, frame error)"
-        );
+        let counts = check_counters(host, self, seq, tally, max);
         if let Some(boots) = host.chip.c_global("io_boots", 0) {
             assert_eq!(
                 boots, 1,
                 "main started again: the program restarted without a power cycle"
             );
         }
-        format!("the device's counters (RewardStatsRead) equal the host's: {c:?}")
+        counts
     }
+}
+
+/// Reads counters.h's counters with RewardStatsRead (io-server's answer to it, crawler-q's too) and
+/// checks them against what the stream injected: every Error sent, by code, the empty frames, no UART
+/// loss. Returns what to print.
+pub fn check_counters(
+    host: &mut Host,
+    model: &mut dyn Model,
+    seq: u8,
+    tally: &Tally,
+    max: u64,
+) -> String {
+    let Body::RewardStats {
+        sums,
+        total_minutes,
+        ..
+    } = host.request(model, seq, Body::RewardStatsRead { first_minute: 0 }, max)
+    else {
+        panic!("no counters")
+    };
+    let c: Vec<u16> = sums.iter().map(|s| *s as u16).collect();
+    assert_eq!(usize::from(total_minutes), COUNTERS, "counters: {c:?}");
+    for (code, &want) in tally.errors.iter().enumerate() {
+        assert_eq!(
+            c[code], want as u16,
+            "counter of ErrorCode {code}: device {c:?}, host {tally:?}"
+        );
+    }
+    assert_eq!(c[COUNTER_EMPTY], tally.empty as u16, "empty frames");
+    assert_eq!(
+        &c[COUNTER_UART_LOSSES],
+        &[0, 0, 0],
+        "UART losses (ring full, overrun, frame error)"
+    );
+    format!("the device's counters (RewardStatsRead) equal the host's (mod 65,536): {c:?}")
 }
 
 impl IoServer {
