@@ -39,6 +39,8 @@ pub struct IoServerSpec {
     pub min_interval_ms: u16,
     /// Encoders in an Observation.
     pub encoders: usize,
+    /// Whether it keeps counters.h's counters and answers RewardStatsRead with them.
+    pub counters: bool,
 }
 
 /// io-server-alice on the ATmega328P (117,647 baud: 10 bits of 136 cycles a byte).
@@ -57,6 +59,7 @@ pub const ALICE: IoServerSpec = IoServerSpec {
     ports: 3,
     min_interval_ms: 10,
     encoders: 2,
+    counters: true,
 };
 
 /// io-server-qbert on the ATmega328P: its arms hold two servo slots from boot.
@@ -354,7 +357,11 @@ impl Model for IoServer {
     fn finish(&mut self, host: &mut Host, seq: u8, tally: &Tally) -> String {
         host.run(self.spec.byte_cycles * 200);
         let max = 2_000 * self.spec.byte_cycles;
-        let counts = check_counters(host, self, seq, tally, max);
+        let counts = if self.spec.counters {
+            check_counters(host, self, seq, tally, max)
+        } else {
+            "no error counters in this image".to_owned()
+        };
         if let Some(boots) = host.chip.c_global("io_boots", 0) {
             assert_eq!(
                 boots, 1,
