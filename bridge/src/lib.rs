@@ -9,4 +9,5 @@ pub mod firmata_session;
 pub mod learn;
 pub mod link;
 pub mod onboard;
+pub mod reward;
 pub mod session;
