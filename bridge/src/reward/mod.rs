@@ -12,6 +12,7 @@
 pub mod clock;
 pub mod error;
 pub mod health;
+pub mod link;
 pub mod payload;
 pub mod pose;
 pub mod services;
@@ -19,6 +20,7 @@ pub mod source;
 
 pub use error::RewardError;
 pub use health::{HealthEvent, StaleReason};
+pub use link::CameraLink;
 pub use payload::{
     FRAME_HEIGHT, FRAME_PIXELS, FRAME_WIDTH, Frame, FrameSource, Pose, RewardSample,
 };

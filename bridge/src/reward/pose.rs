@@ -56,6 +56,12 @@ impl PosePublisher {
         self.publish(seconds_to_ns(time_s), led.0, led.1)
     }
 
+    /// Hands a (re)started camera the newest pose: call this while the world waits (the bridge's
+    /// [`super::CameraLink`] does it while waiting for a reward).
+    pub fn keep_connected(&self) -> Result<(), RewardError> {
+        self.outbox.keep_connected()
+    }
+
     /// Cameras subscribed now (0 while `tether-camera --sim` is not running).
     pub fn subscribers(&self) -> usize {
         self.outbox.subscribers()

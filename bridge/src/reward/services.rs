@@ -17,6 +17,7 @@ use iceoryx2::port::listener::Listener;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
+use iceoryx2::port::update_connections::UpdateConnections as _;
 use iceoryx2::prelude::*;
 use iceoryx2::sample::Sample;
 use iceoryx2::service::port_factory::publish_subscribe::PortFactory as PubSubFactory;
@@ -158,6 +159,9 @@ impl Services {
 /// Creates this process' node, named for `iox2 node list`. Signal handling is left to the process (no
 /// iceoryx2 handler swallows Ctrl-C); nodes of processes that died are cleaned up by the next node made.
 pub fn node(name: &str) -> Result<IpcNode, RewardError> {
+    // iceoryx2 warns on stderr that no config file exists (the defaults are what the pipeline wants);
+    // keep its errors, and let IOX2_LOG_LEVEL ask for more.
+    set_log_level_from_env_or(LogLevel::Error);
     let node_name = NodeName::new(name).map_err(|_| RewardError::InvalidServiceName {
         name: name.to_owned(),
     })?;
@@ -223,6 +227,15 @@ impl<T: Topic> Outbox<T> {
             .notify()
             .map_err(|e| RewardError::ipc("notifying listeners", &self.name, e))?;
         Ok(reached)
+    }
+
+    /// Connects subscribers that appeared since the last send and hands them the newest sample (the
+    /// history). A publisher with nothing new to send calls this while idle, so that a restarted
+    /// subscriber gets what it missed while the producer waits.
+    pub fn keep_connected(&self) -> Result<(), RewardError> {
+        self.publisher
+            .update_connections()
+            .map_err(|e| RewardError::ipc("updating connections", &self.name, e))
     }
 
     /// Subscribers connected now.

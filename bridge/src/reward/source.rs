@@ -240,6 +240,11 @@ impl CameraReward {
     }
 
     fn classify(&self, led_missing: bool) -> StaleReason {
+        let cleanup = self.node.try_cleanup_dead_nodes();
+        eprintln!(
+            "DEBUG cleanup {cleanup:?} publishers {}",
+            self.inbox.publishers()
+        );
         if self.publishers() == 0 {
             StaleReason::PublisherGone
         } else if led_missing {
@@ -294,6 +299,18 @@ impl CameraReward {
 
 impl RewardSource for CameraReward {
     fn reward_for_step(&mut self, step_end_ns: u64) -> Result<StepReward, RewardError> {
+        self.reward_for_step_tending(step_end_ns, &mut || Ok(()))
+    }
+}
+
+impl CameraReward {
+    /// [`RewardSource::reward_for_step`], calling `tend` between waits (to keep other ports of this
+    /// process serving while it waits, as [`super::CameraLink`] does for its pose publisher).
+    pub fn reward_for_step_tending(
+        &mut self,
+        step_end_ns: u64,
+        tend: &mut dyn FnMut() -> Result<(), RewardError>,
+    ) -> Result<StepReward, RewardError> {
         let started = Instant::now();
         let stale_at = started + self.config.stale_after;
         let give_up = started + self.config.timeout;
@@ -340,6 +357,7 @@ impl RewardSource for CameraReward {
                     reason,
                 });
             }
+            tend()?;
             self.wait(if stale_since.is_some() {
                 give_up
             } else {

@@ -72,10 +72,11 @@ impl SimCamera {
         }
     }
 
-    /// Renders `pose` into `out`; the noise depends only on the seed and the pose's sequence number.
+    /// Renders `pose` into `out`; the noise depends only on the seed and the pose's time, so a world that
+    /// publishes the same poses at the same times gets the same pixels, however many poses came before.
     pub fn render(&mut self, pose: &Pose, out: &mut [u8; FRAME_PIXELS]) {
         let c = &self.config;
-        let mut rng = Rng::new(c.seed).fork(pose.seq);
+        let mut rng = Rng::new(c.seed).fork(pose.time_ns);
         let path = self.blur_path(pose);
         let sigma = c.led_sigma_px.max(f64::MIN_POSITIVE);
         let reach = BLOB_REACH_SIGMAS * sigma;
@@ -141,6 +142,9 @@ mod tests {
     use super::*;
     use crate::track::Tracker;
 
+    /// Well above background and noise: light from the LED.
+    const LIT: u8 = 60;
+
     fn pose(seq: u64, t_ms: u64, x: f64) -> Pose {
         Pose {
             seq,
@@ -183,12 +187,18 @@ mod tests {
     fn motion_blur_smears_the_led_back_along_the_path() {
         let mut cam = SimCamera::new(SimConfig::default());
         let mut frame = Box::new([0u8; FRAME_PIXELS]);
+        let lit = |f: &[u8; FRAME_PIXELS]| f.iter().filter(|&&p| p >= LIT).count();
         cam.render(&pose(0, 0, 0.0), &mut frame);
         let still = Tracker::default().find(&frame).unwrap();
+        let still_lit = lit(&frame);
         // 5 cm (5 px) in 16 ms: the whole exposure is blurred; the centroid lags half-way back.
         cam.render(&pose(1, 16, 0.05), &mut frame);
         let moving = Tracker::default().find(&frame).unwrap();
-        assert!(moving.pixels > still.pixels, "{moving:?} vs {still:?}");
+        assert!(
+            lit(&frame) > still_lit + 4,
+            "the light is not spread: {} vs {still_lit}",
+            lit(&frame)
+        );
         let lag = 0.05 / 0.01 / 2.0;
         assert!(
             (still.centroid_px.0 + 5.0 - lag - moving.centroid_px.0).abs() < 0.5,

@@ -31,6 +31,11 @@ impl RewardTracker {
     pub fn sample(&mut self, frame: &Frame, out: &mut RewardSample) {
         let frames_skipped = match self.last_frame_seq {
             Some(last) if frame.seq > last + 1 => frame.seq - last - 1,
+            // The camera restarted: what it saw in between is unknown, so no displacement spans it.
+            Some(last) if frame.seq <= last => {
+                self.previous_x_m = None;
+                0
+            }
             _ => 0,
         };
         self.last_frame_seq = Some(frame.seq);

@@ -155,6 +155,8 @@ fn simulate(
         let wait = queue.front().map_or(IDLE_WAIT, |&(_, due)| {
             due.saturating_duration_since(Instant::now())
         });
+        // A restarted tether-reward gets the newest frame even while the world waits for its reward.
+        frames.keep_connected()?;
         poses.wait(wait.min(IDLE_WAIT))?;
     }
 }

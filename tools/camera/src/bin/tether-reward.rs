@@ -12,6 +12,8 @@ use tether_camera::track::{DEFAULT_MAX_FRACTION, DEFAULT_MIN_PIXELS, DEFAULT_THR
 
 /// Longest sleep between checks when no frame comes.
 const IDLE_WAIT: Duration = Duration::from_millis(100);
+/// Spins between connection updates in busy mode (an update walks the service's port list).
+const BUSY_SPINS_PER_UPDATE: u64 = 1 << 16;
 
 /// Find the robot's LED in each camera frame and publish reward samples for the bridge.
 ///
@@ -65,7 +67,7 @@ fn main() -> Result<()> {
         rewards.name(),
         args.wait
     );
-    loop {
+    for spin in 0u64.. {
         while let Some(frame) = frames.receive()? {
             rewards.send_with(|sample| {
                 rewards_of.sample(&frame, sample);
@@ -73,8 +75,18 @@ fn main() -> Result<()> {
             })?;
         }
         match args.wait {
-            Wait::Blocking => frames.wait(IDLE_WAIT)?,
-            Wait::Busy => std::hint::spin_loop(),
+            Wait::Blocking => {
+                // A restarted bridge gets the newest sample even when no frame comes.
+                rewards.keep_connected()?;
+                frames.wait(IDLE_WAIT)?;
+            }
+            Wait::Busy => {
+                if spin % BUSY_SPINS_PER_UPDATE == 0 {
+                    rewards.keep_connected()?;
+                }
+                std::hint::spin_loop();
+            }
         }
     }
+    Ok(())
 }
