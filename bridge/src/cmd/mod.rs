@@ -2,6 +2,7 @@
 use clap::{Parser, Subcommand};
 
 mod budget;
+mod camera;
 mod device;
 mod emulate;
 mod eval;
@@ -32,7 +33,8 @@ mod world;
     tether budget firmware/images/atmega328p/io-server-alice.elf     flash / RAM like the Arduino IDE\n  \
     tether world --world alice-x-maze --policy reflex                watch Alice drive in her maze\n  \
     tether train                                                    the default experiment into runs/\n  \
-    tether sweep experiments/frozen-lake-q.toml --seeds 3           its [sweep] grid, on every core\n\n\
+    tether sweep experiments/frozen-lake-q.toml --seeds 3           its [sweep] grid, on every core\n  \
+    tether camera --sim                                             camera reward processes (iceoryx2)\n\n\
     Each command's --help is its manual."
 )]
 pub struct Cli {
@@ -52,6 +54,7 @@ enum Command {
     Ping(ping::Cmd),
     Monitor(monitor::Cmd),
     World(world::Cmd),
+    Camera(camera::Cmd),
 }
 
 impl Cli {
@@ -68,6 +71,7 @@ impl Cli {
             Command::Ping(cmd) => cmd.run(),
             Command::Monitor(cmd) => cmd.run(),
             Command::World(cmd) => cmd.run(),
+            Command::Camera(cmd) => cmd.run(),
         }
     }
 }

@@ -12,6 +12,7 @@
 pub mod calibration;
 pub mod cli;
 pub mod error;
+pub mod parent;
 pub mod render;
 pub mod reward;
 pub mod stats;

@@ -248,11 +248,16 @@ fn rewards_follow_the_path_and_survive_killed_processes() {
         );
     }
     assert!(s.killed.is_none(), "a killed process was never restarted");
-    assert!(
-        link.reward.stats().restarts >= 1,
-        "{:?}",
-        link.reward.stats()
-    );
+    let stats = link.reward.stats();
+    assert!(stats.restarts >= 1, "{stats:?}");
+    drop(s);
+    // Kill the children before this process' nodes go, so those nodes reclaim the children's memory.
+    let (camera, reward) = {
+        let mut s = state.borrow_mut();
+        (s.camera.take(), s.reward.take())
+    };
+    drop((camera, reward));
+    drop(link);
 }
 
 #[test]

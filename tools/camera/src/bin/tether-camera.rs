@@ -9,6 +9,7 @@ use tether_bridge::reward::clock::monotonic_ns;
 use tether_bridge::reward::services::node;
 use tether_bridge::reward::{FRAME_PIXELS, Frame, FrameSource, Pose, Services};
 use tether_camera::cli::{CalibrationArgs, ServiceArgs};
+use tether_camera::parent::ParentWatch;
 use tether_camera::render::{
     DEFAULT_BACKGROUND, DEFAULT_LED_PEAK, DEFAULT_LED_SIGMA_PX, DEFAULT_NOISE_SIGMA, SimCamera,
     SimConfig,
@@ -66,10 +67,14 @@ struct Args {
     /// Simulated sensor noise (standard deviation, grey levels).
     #[arg(long, default_value_t = DEFAULT_NOISE_SIGMA)]
     noise: f64,
+    /// Exit when the process that started this one exits (`tether camera` passes it).
+    #[arg(long)]
+    exit_with_parent: bool,
 }
 
 fn main() -> Result<()> {
     let args = Args::parse();
+    let parent = ParentWatch::new(args.exit_with_parent);
     let services = Services::new(&args.service.service)?;
     let calibration = args.calibration.calibration()?;
     let node = node("tether-camera")?;
@@ -107,6 +112,7 @@ fn main() -> Result<()> {
             &poses,
             &frames,
             Duration::from_secs_f64(args.lag_ms / 1e3),
+            parent,
         )
     } else {
         let mut camera = V4l2Camera::open(&args.device)?;
@@ -116,7 +122,7 @@ fn main() -> Result<()> {
             camera.layout(),
             frames.name()
         );
-        capture(&mut camera, &frames)
+        capture(&mut camera, &frames, parent)
     }
 }
 
@@ -125,10 +131,11 @@ fn simulate(
     poses: &tether_bridge::reward::Inbox<Pose>,
     frames: &tether_bridge::reward::Outbox<Frame>,
     lag: Duration,
+    parent: ParentWatch,
 ) -> Result<()> {
     let mut queue: VecDeque<(Pose, Instant)> = VecDeque::new();
     let (mut seq, mut dropped) = (0u64, 0u64);
-    loop {
+    while !parent.orphaned() {
         while let Some(pose) = poses.receive()? {
             if queue.len() == MAX_QUEUED {
                 queue.pop_front();
@@ -159,11 +166,19 @@ fn simulate(
         frames.keep_connected()?;
         poses.wait(wait.min(IDLE_WAIT))?;
     }
+    Ok(())
 }
 
-fn capture(camera: &mut V4l2Camera, frames: &tether_bridge::reward::Outbox<Frame>) -> Result<()> {
+fn capture(
+    camera: &mut V4l2Camera,
+    frames: &tether_bridge::reward::Outbox<Frame>,
+    parent: ParentWatch,
+) -> Result<()> {
     let mut pixels = Box::new([0u8; FRAME_PIXELS]);
     for seq in 0u64.. {
+        if parent.orphaned() {
+            break;
+        }
         let capture_ns = camera.capture(&mut pixels).context("capturing a frame")?;
         frames.send_with(|f| {
             f.pixels.copy_from_slice(&pixels[..]);

@@ -7,6 +7,7 @@ use tether_bridge::reward::clock::monotonic_ns;
 use tether_bridge::reward::services::node;
 use tether_bridge::reward::{Frame, RewardSample, Services};
 use tether_camera::cli::{CalibrationArgs, ServiceArgs, Wait};
+use tether_camera::parent::ParentWatch;
 use tether_camera::reward::RewardTracker;
 use tether_camera::track::{DEFAULT_MAX_FRACTION, DEFAULT_MIN_PIXELS, DEFAULT_THRESHOLD, Tracker};
 
@@ -51,10 +52,14 @@ struct Args {
     /// Sleep until a frame comes, or spin.
     #[arg(long, value_enum, default_value_t)]
     wait: Wait,
+    /// Exit when the process that started this one exits (`tether camera` passes it).
+    #[arg(long)]
+    exit_with_parent: bool,
 }
 
 fn main() -> Result<()> {
     let args = Args::parse();
+    let parent = ParentWatch::new(args.exit_with_parent);
     let services = Services::new(&args.service.service)?;
     let tracker = Tracker::new(args.threshold, args.min_pixels, args.max_fraction)?;
     let mut rewards_of = RewardTracker::new(tracker, args.calibration.calibration()?);
@@ -68,6 +73,9 @@ fn main() -> Result<()> {
         args.wait
     );
     for spin in 0u64.. {
+        if spin % BUSY_SPINS_PER_UPDATE == 0 && parent.orphaned() {
+            break;
+        }
         while let Some(frame) = frames.receive()? {
             rewards.send_with(|sample| {
                 rewards_of.sample(&frame, sample);
@@ -76,6 +84,9 @@ fn main() -> Result<()> {
         }
         match args.wait {
             Wait::Blocking => {
+                if parent.orphaned() {
+                    break;
+                }
                 // A restarted bridge gets the newest sample even when no frame comes.
                 rewards.keep_connected()?;
                 frames.wait(IDLE_WAIT)?;
