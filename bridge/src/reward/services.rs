@@ -286,3 +286,48 @@ impl<T: Topic> Inbox<T> {
         &self.name
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_prefix_slash_topic_and_bad_prefixes_are_refused() {
+        let s = Services::new("lab/qbot-1").unwrap();
+        assert_eq!(s.name_of::<Pose>(), "lab/qbot-1/pose");
+        assert_eq!(s.name_of::<Frame>(), "lab/qbot-1/frames");
+        assert_eq!(s.name_of::<RewardSample>(), "lab/qbot-1/rewards");
+        assert_eq!(Services::default().prefix(), DEFAULT_PREFIX);
+        for bad in ["", "has space", "semi;colon", "ünï"] {
+            assert!(
+                matches!(
+                    Services::new(bad),
+                    Err(RewardError::InvalidServiceName { .. })
+                ),
+                "{bad}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_sample_sent_is_the_sample_received() {
+        let services = Services::new(&format!(
+            "tether-test/{}/bridge-roundtrip",
+            std::process::id()
+        ))
+        .unwrap();
+        let node = node("tether-test-roundtrip").unwrap();
+        let inbox = services.inbox::<Pose>(&node).unwrap();
+        let outbox = services.outbox::<Pose>(&node).unwrap();
+        let pose = Pose {
+            seq: 3,
+            time_ns: 42,
+            led_x_m: 0.5,
+            led_y_m: -0.25,
+        };
+        assert_eq!(outbox.send_with(|p| *p = pose).unwrap(), 1);
+        assert_eq!(inbox.publishers(), 1);
+        assert_eq!(*inbox.receive().unwrap().unwrap(), pose);
+        assert!(inbox.receive().unwrap().is_none());
+    }
+}
