@@ -8,11 +8,15 @@ use clap::Parser;
 use tether_bridge::reward::clock::monotonic_ns;
 use tether_bridge::reward::services::node;
 use tether_bridge::reward::{
-    CameraReward, FRAME_PIXELS, Frame, FrameSource, Pose, RewardConfig, RewardSource, Services,
+    CameraReward, FRAME_PIXELS, Frame, FrameSource, Pose, RewardConfig, RewardSample, RewardSource,
+    Services,
 };
+use tether_camera::Calibration;
 use tether_camera::cli::Wait;
 use tether_camera::render::{SimCamera, SimConfig};
+use tether_camera::reward::RewardTracker;
 use tether_camera::stats::quantile;
+use tether_camera::track::Tracker;
 
 /// Longest wait for the reward process to come up.
 const START_TIMEOUT: Duration = Duration::from_secs(60);
@@ -97,7 +101,31 @@ fn main() -> Result<()> {
             row(&mut spans.total)
         );
     }
+    let mut tracking = track_alone(&frames, args.frames);
+    println!(
+        "\nthe threshold-and-centroid scan alone (in this process, {} frames): median {:.1} us, p99 {:.1} us",
+        args.frames,
+        quantile(&mut tracking, 0.5).unwrap_or(f64::NAN),
+        quantile(&mut tracking, 0.99).unwrap_or(f64::NAN)
+    );
     Ok(())
+}
+
+/// What tether-reward spends on a frame besides IPC: the tracker over the same frames.
+fn track_alone(pixels: &[Box<[u8; FRAME_PIXELS]>; 2], count: usize) -> Vec<f64> {
+    let mut tracker = RewardTracker::new(Tracker::default(), Calibration::default());
+    let mut frame = Box::new(Frame::default());
+    let mut sample = RewardSample::default();
+    (0..count)
+        .map(|i| {
+            frame.pixels.copy_from_slice(&pixels[i % 2][..]);
+            frame.seq = i as u64;
+            let started = Instant::now();
+            tracker.sample(std::hint::black_box(&frame), &mut sample);
+            std::hint::black_box(&sample);
+            started.elapsed().as_nanos() as f64 / NS_PER_US
+        })
+        .collect()
 }
 
 /// Two frames with the LED 5 cm apart, so every sample moves.
