@@ -54,6 +54,8 @@ pub const DEFAULT_STALE_AFTER: Duration = Duration::from_millis(500);
 pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(60);
 /// Longest single sleep in blocking mode, so publisher liveness and deadlines are re-checked.
 const WAIT_SLICE: Duration = Duration::from_millis(50);
+/// Longest wait for another process' cleanup of a dead node (see [`CameraReward::publishers`]).
+const CLEANUP_WAIT: Duration = Duration::from_millis(200);
 /// Samples kept while looking for a step's end; older ones are dropped (and counted) beyond this.
 const MAX_PENDING: usize = 1024;
 /// Health events kept for [`CameraReward::health_events`].
@@ -181,7 +183,9 @@ impl CameraReward {
 
     /// Publishers of reward samples alive now, after reclaiming those of dead processes.
     pub fn publishers(&self) -> usize {
-        let _ = self.node.try_cleanup_dead_nodes();
+        // Blocking, briefly: a dead node another process is cleaning up right now is waited for rather
+        // than counted as alive.
+        let _ = self.node.blocking_cleanup_dead_nodes(CLEANUP_WAIT);
         self.inbox.publishers()
     }
 
