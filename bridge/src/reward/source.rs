@@ -208,10 +208,15 @@ impl CameraReward {
 
     fn account(&mut self, sample: &RewardSample) {
         self.stats.received += 1;
-        self.stats.frames_skipped += u64::from(sample.frames_skipped);
+        self.stats.frames_skipped = self
+            .stats
+            .frames_skipped
+            .saturating_add(u64::from(sample.frames_skipped));
         match self.last_seq {
             Some(_) if sample.seq == 0 => self.stats.restarts += 1,
-            Some(last) if sample.seq > last + 1 => self.stats.lost += sample.seq - last - 1,
+            Some(last) if sample.seq > last.saturating_add(1) => {
+                self.stats.lost = self.stats.lost.saturating_add(sample.seq - last - 1)
+            }
             _ => {}
         }
         self.last_seq = Some(sample.seq);

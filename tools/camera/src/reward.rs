@@ -30,7 +30,7 @@ impl RewardTracker {
     /// Fills `out` with what `frame` shows; `published_ns` is stamped by the caller just before sending.
     pub fn sample(&mut self, frame: &Frame, out: &mut RewardSample) {
         let frames_skipped = match self.last_frame_seq {
-            Some(last) if frame.seq > last + 1 => frame.seq - last - 1,
+            Some(last) if frame.seq > last.saturating_add(1) => frame.seq - last - 1,
             // The camera restarted: what it saw in between is unknown, so no displacement spans it.
             Some(last) if frame.seq <= last => {
                 self.previous_x_m = None;
