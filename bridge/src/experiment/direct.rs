@@ -348,7 +348,14 @@ impl DirectRun {
             summary.eval = Some(figures);
         }
         summary.judge(&self.exp);
+        let rules = self.learner.rules();
+        if let Some(r) = &rules {
+            summary.notes.extend(r.summary.iter().cloned());
+        }
         if let Some(f) = &self.files {
+            if let Some(r) = &rules {
+                write_atomic(&f.dir.join(rundir::RULES), r.text.as_bytes())?;
+            }
             let text = serde_json::to_vec_pretty(&summary)
                 .map_err(|e| ExperimentError::run_dir(&f.dir, e.to_string()))?;
             write_atomic(&f.dir.join(rundir::SUMMARY), &text)?;

@@ -8,6 +8,7 @@ use crate::learn::episodic_q::{EpisodicQ, EpisodicQConfig};
 use crate::learn::pas::{PasConfig, PasLearner};
 use crate::learn::q::{QConfig, QLearner};
 use crate::learn::qlite::{QLiteConfig, QLiteLearner};
+use crate::learn::relational::{RelationalQ, RelationalQConfig};
 use crate::learn::{LearnError, Learner};
 
 /// Every learner a file can name, in the order `tether train --list` shows them.
@@ -19,7 +20,16 @@ pub static LEARNERS: &[LearnerEntry] = &[
     LearnerEntry::of::<DynaQConfig>(),
     LearnerEntry::of::<CrawlerConfig>(),
     LearnerEntry::of::<EpisodicQConfig>(),
+    LearnerEntry::of::<RelationalQConfig>(),
 ];
+
+impl LearnerSpec for RelationalQConfig {
+    const NAME: &'static str = "relational-q";
+    const ABOUT: &'static str = "relational Q-learning (004): Q-values in a logical decision tree grown by TG, background knowledge in [learner.knowledge], episodic backward updates; the e-puck only";
+    fn build(&self, states: usize, actions: usize, seed: u64) -> Result<Box<dyn Learner>, LearnError> {
+        Ok(Box::new(RelationalQ::new(states, actions, self.clone(), seed)?))
+    }
+}
 
 impl LearnerSpec for EpisodicQConfig {
     const NAME: &'static str = "episodic-q";

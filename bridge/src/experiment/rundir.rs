@@ -39,6 +39,8 @@ pub const SUMMARY: &str = "summary.json";
 pub const CURVE_PNG: &str = "curve.png";
 /// The table's heat map.
 pub const TABLE_PNG: &str = "table.png";
+/// What the learner learned, as rules (learners that can say it: relational-q).
+pub const RULES: &str = "rules.txt";
 
 /// Header of `steps.csv`.
 pub const STEPS_HEADER: &str = "step,episode,t,state,action,reward,next_state,terminated,truncated";

@@ -12,6 +12,7 @@ pub mod episodic_q;
 pub mod pas;
 pub mod q;
 pub mod qlite;
+pub mod relational;
 pub mod schedule;
 pub mod table;
 
@@ -69,6 +70,20 @@ pub trait Learner: Send + std::fmt::Debug {
     /// The values as a states x actions table, for heat maps and reports (None for learners without
     /// one, such as a network).
     fn table(&self) -> Option<QTable>;
+    /// What was learned, written for a reader (a relational learner's tree as rules); None for
+    /// learners whose table says it all.
+    fn rules(&self) -> Option<Rules> {
+        None
+    }
+}
+
+/// What a learner learned, written for a reader ([`Learner::rules`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Rules {
+    /// The whole account (a run directory's `rules.txt`).
+    pub text: String,
+    /// A few lines of it for the run's summary.
+    pub summary: Vec<String>,
 }
 
 /// What a learner refuses.
@@ -100,6 +115,14 @@ pub enum LearnError {
         value: f64,
         /// The valid range and why.
         why: &'static str,
+    },
+    /// Background knowledge or a language bias that does not parse or does not fit the vocabulary.
+    #[error("background knowledge {text:?}: {reason}")]
+    BadKnowledge {
+        /// The fact, rule, type or mode (its first 80 characters).
+        text: String,
+        /// What is wrong with it.
+        reason: String,
     },
     /// A saved learner that does not fit this one (another algorithm, another shape, a damaged file).
     #[error("cannot load the saved {learner}: {reason}")]

@@ -1,0 +1,172 @@
+//! The learned tree written as rules (TILDE's layout: a test, then its yes and no branches), and the
+//! learned choice in the situations of the paper's Table 2 next to the paper's, with their mirror
+//! images (where background knowledge about symmetry should give the mirrored choice).
+
+use super::RelationalQ;
+use super::epuck::action_words;
+use super::logic::{Literal, Show, Term};
+use super::tree::Node;
+use std::fmt::Write as _;
+use tether_emulator::world::epuck::{LEVELS, Level};
+
+/// Table 2 of the paper: (left, front, right) and the motors the relational learner chose.
+pub const TABLE_2: [([Level; 3], &str); 5] = [
+    ([Level::VeryNear, Level::Near, Level::VeryFar], "RIGHT"),
+    (
+        [Level::Feel, Level::Nowhere, Level::Nowhere],
+        "SLOWLY RIGHT",
+    ),
+    ([Level::Near, Level::Near, Level::Nowhere], "RIGHT"),
+    ([Level::Feel, Level::Nowhere, Level::Near], "FORWARD"),
+    ([Level::VeryFar, Level::Nowhere, Level::Nowhere], "FORWARD"),
+];
+
+/// The packed state of three levels (the world's packing).
+pub fn state_of_levels(l: [Level; 3]) -> usize {
+    (l[0].index() * LEVELS + l[1].index()) * LEVELS + l[2].index()
+}
+
+/// A variable's printed name: `A` for the action, else its type's initial and number (`S1`, `L2`).
+fn var_names(q: &RelationalQ) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    let mut set = |id: u16, ty: &str| {
+        let i = id as usize;
+        if names.len() <= i {
+            names.resize(i + 1, String::new());
+        }
+        if names[i].is_empty() {
+            let initial = ty.chars().next().map_or('V', |c| c.to_ascii_uppercase());
+            names[i] = if id == 0 {
+                "A".into()
+            } else {
+                format!("{initial}{id}")
+            };
+        }
+    };
+    for node in &q.tree.nodes {
+        match node {
+            Node::Leaf { vars, .. } => vars.iter().for_each(|&(v, t)| set(v, q.symbols.name(t))),
+            Node::Split { test, .. } => test
+                .new_vars
+                .iter()
+                .for_each(|&(v, t)| set(v, q.symbols.name(t))),
+        }
+    }
+    for (i, n) in names.iter_mut().enumerate() {
+        if n.is_empty() {
+            *n = format!("V{i}");
+        }
+    }
+    names
+}
+
+fn show(q: &RelationalQ, lits: &[Literal], names: &[String]) -> String {
+    Show {
+        lits,
+        symbols: &q.symbols,
+        names,
+    }
+    .to_string()
+}
+
+fn write_node(q: &RelationalQ, node: usize, indent: &str, names: &[String], out: &mut String) {
+    match q.tree.nodes.get(node) {
+        Some(Node::Leaf {
+            q: value, updates, ..
+        }) => {
+            let _ = writeln!(out, "[Q = {value:.3}, {updates} targets]");
+        }
+        Some(Node::Split { test, yes, no, .. }) => {
+            let _ = writeln!(out, "{} ?", show(q, &test.lits, names));
+            let _ = write!(out, "{indent}+--yes: ");
+            write_node(q, *yes, &format!("{indent}|       "), names, out);
+            let _ = write!(out, "{indent}+--no:  ");
+            write_node(q, *no, &format!("{indent}        "), names, out);
+        }
+        None => {
+            let _ = writeln!(out, "?");
+        }
+    }
+}
+
+/// The rules text of a learner: its knowledge, its tree, and Table 2.
+pub fn render(q: &RelationalQ) -> String {
+    let mut out = String::new();
+    let k = &q.config.knowledge;
+    let _ = writeln!(
+        out,
+        "relational-q: {} leaves, {} splits, {} targets learned from",
+        q.tree.leaves, q.tree.splits, q.steps
+    );
+    if k.facts.is_empty() && k.rules.is_empty() {
+        let _ = writeln!(
+            out,
+            "background knowledge: none (the vocabulary's facts only)"
+        );
+    } else {
+        let _ = writeln!(out, "background knowledge:");
+        for line in k.facts.iter().chain(&k.rules) {
+            let _ = writeln!(out, "  {line}");
+        }
+    }
+    let names = var_names(q);
+    let root = [Literal {
+        pred: q.symbols.get("action").unwrap_or(0),
+        args: vec![Term::Var(0)],
+    }];
+    let _ = writeln!(
+        out,
+        "\nThe Q-tree (a test's variables are shared with the tests on its yes branch):\n"
+    );
+    let _ = writeln!(out, "{}", show(q, &root, &names));
+    write_node(q, 0, "", &names, &mut out);
+    let _ = writeln!(
+        out,
+        "\nTable 2's situations: the paper's choice and the learned greedy one (with its mirror image)\n"
+    );
+    for line in table_2(q) {
+        let _ = writeln!(out, "{line}");
+    }
+    out
+}
+
+/// The lines of a run's summary: the tree's size and Table 2.
+pub fn summary(q: &RelationalQ) -> Vec<String> {
+    let mut lines = vec![format!(
+        "relational-q tree: {} leaves after {} targets (rules.txt); Table 2's situations:",
+        q.tree.leaves, q.steps
+    )];
+    lines.extend(table_2(q));
+    lines
+}
+
+/// Table 2 next to the learned choices, a line each (and a header).
+pub fn table_2(q: &RelationalQ) -> Vec<String> {
+    let mut out = vec![format!(
+        "{:<28} {:<13} {:<34} {:<28} learned",
+        "left front right", "paper", "learned", "mirror"
+    )];
+    for (levels, paper) in TABLE_2 {
+        let mirror = [levels[2], levels[1], levels[0]];
+        let cell = |l: [Level; 3]| {
+            let s = state_of_levels(l);
+            let best = q.best(s);
+            let ties = if best.len() > 1 {
+                format!(" +{} tied", best.len() - 1)
+            } else {
+                String::new()
+            };
+            format!("{}{ties}", action_words(best[0]))
+        };
+        let words = |l: [Level; 3]| l.map(|x| x.name()).join(" ");
+        out.push(format!(
+            "{:<28} {:<13} {:<34} {:<28} {}",
+            words(levels),
+            paper,
+            cell(levels),
+            words(mirror),
+            cell(mirror)
+        ));
+    }
+    out
+}
