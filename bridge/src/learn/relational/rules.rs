@@ -27,37 +27,26 @@ pub fn state_of_levels(l: [Level; 3]) -> usize {
 }
 
 /// A variable's printed name: `A` for the action, else its type's initial and number (`S1`, `L2`).
-fn var_names(q: &RelationalQ) -> Vec<String> {
-    let mut names: Vec<String> = Vec::new();
-    let mut set = |id: u16, ty: &str| {
-        let i = id as usize;
-        if names.len() <= i {
-            names.resize(i + 1, String::new());
-        }
-        if names[i].is_empty() {
-            let initial = ty.chars().next().map_or('V', |c| c.to_ascii_uppercase());
-            names[i] = if id == 0 {
-                "A".into()
-            } else {
-                format!("{initial}{id}")
-            };
-        }
-    };
-    for node in &q.tree.nodes {
-        match node {
-            Node::Leaf { vars, .. } => vars.iter().for_each(|&(v, t)| set(v, q.symbols.name(t))),
-            Node::Split { test, .. } => test
-                .new_vars
-                .iter()
-                .for_each(|&(v, t)| set(v, q.symbols.name(t))),
-        }
+fn var_name(id: u16, ty: &str) -> String {
+    if id == 0 {
+        return "A".into();
     }
-    for (i, n) in names.iter_mut().enumerate() {
-        if n.is_empty() {
-            *n = format!("V{i}");
+    let initial = ty.chars().next().map_or('V', |c| c.to_ascii_uppercase());
+    format!("{initial}{id}")
+}
+
+/// `names` with the variables a test introduces named (variable numbers are reused across branches,
+/// so names are given along the path, not for the whole tree).
+fn with_names(q: &RelationalQ, names: &[String], new_vars: &[(u16, u32)]) -> Vec<String> {
+    let mut out = names.to_vec();
+    for &(v, t) in new_vars {
+        let i = v as usize;
+        if out.len() <= i {
+            out.resize(i + 1, String::new());
         }
+        out[i] = var_name(v, q.symbols.name(t));
     }
-    names
+    out
 }
 
 fn show(q: &RelationalQ, lits: &[Literal], names: &[String]) -> String {
@@ -77,9 +66,10 @@ fn write_node(q: &RelationalQ, node: usize, indent: &str, names: &[String], out:
             let _ = writeln!(out, "[Q = {value:.3}, {updates} targets]");
         }
         Some(Node::Split { test, yes, no, .. }) => {
-            let _ = writeln!(out, "{} ?", show(q, &test.lits, names));
+            let inner = with_names(q, names, &test.new_vars);
+            let _ = writeln!(out, "{} ?", show(q, &test.lits, &inner));
             let _ = write!(out, "{indent}+--yes: ");
-            write_node(q, *yes, &format!("{indent}|       "), names, out);
+            write_node(q, *yes, &format!("{indent}|       "), &inner, out);
             let _ = write!(out, "{indent}+--no:  ");
             write_node(q, *no, &format!("{indent}        "), names, out);
         }
@@ -109,7 +99,7 @@ pub fn render(q: &RelationalQ) -> String {
             let _ = writeln!(out, "  {line}");
         }
     }
-    let names = var_names(q);
+    let names = vec!["A".to_string()];
     let root = [Literal {
         pred: q.symbols.get("action").unwrap_or(0),
         args: vec![Term::Var(0)],
