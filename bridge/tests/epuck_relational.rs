@@ -2,7 +2,7 @@
 //! experiments/epuck-relational.toml against the same learner without its background knowledge
 //! (the plain modes only), fixed seeds.
 
-use tether_bridge::learn::relational::{KnowledgeConfig, RelationalQ, RelationalQConfig};
+use tether_bridge::learn::relational::{RelationalQ, RelationalQConfig};
 use tether_bridge::learn::{Learner, Transition};
 use tether_emulator::world::epuck::{ACTIONS, EPuckEnv, STATES};
 use tether_emulator::world::{Env, Observation};
@@ -10,7 +10,10 @@ use tether_emulator::world::{Env, Observation};
 const EPISODE_STEPS: u64 = 3000;
 
 fn file_config() -> RelationalQConfig {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../experiments/epuck-relational.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../experiments/epuck-relational.toml"
+    );
     let text = std::fs::read_to_string(path).unwrap();
     let table: toml::Table = text.parse().unwrap();
     let mut learner = table["learner"].as_table().unwrap().clone();
@@ -19,7 +22,8 @@ fn file_config() -> RelationalQConfig {
 }
 
 fn discrete(o: &Observation) -> usize {
-    o.discrete().expect("the e-puck's observations are discrete")
+    o.discrete()
+        .expect("the e-puck's observations are discrete")
 }
 
 /// Steps of one episode, learning or greedy.
@@ -27,12 +31,22 @@ fn episode(env: &mut EPuckEnv, q: &mut RelationalQ, learn: bool) -> u64 {
     let mut s = discrete(&env.reset());
     let mut steps = 0;
     loop {
-        let a = if learn { q.select(s).unwrap() } else { q.exploit(s).unwrap() };
+        let a = if learn {
+            q.select(s).unwrap()
+        } else {
+            q.exploit(s).unwrap()
+        };
         let step = env.step(a).unwrap();
         let next = discrete(&step.observation);
         if learn {
-            q.learn(&Transition { state: s, action: a, reward: step.reward, next_state: next, terminal: step.terminated })
-                .unwrap();
+            q.learn(&Transition {
+                state: s,
+                action: a,
+                reward: step.reward,
+                next_state: next,
+                terminal: step.terminated,
+            })
+            .unwrap();
         }
         steps += 1;
         s = next;
@@ -43,34 +57,61 @@ fn episode(env: &mut EPuckEnv, q: &mut RelationalQ, learn: bool) -> u64 {
     }
 }
 
-fn run(config: RelationalQConfig, seed: u64, episodes: usize) -> (RelationalQ, Vec<u64>, f64) {
+fn run(mut config: RelationalQConfig, seed: u64, episodes: usize) -> (RelationalQ, Vec<u64>, f64) {
+    if let Ok(v) = std::env::var("TREE") {
+        let p: Vec<f64> = v.split(',').map(|x| x.parse().unwrap()).collect();
+        config.tree.min_samples = p[0] as u64;
+        config.tree.f_threshold = p[1];
+        config.tree.max_leaves = p[2] as usize;
+        config.tree.min_side = p[3] as u64;
+    }
     let mut q = RelationalQ::new(STATES, ACTIONS, config, seed).unwrap();
     let mut env = EPuckEnv::new(seed).with_episode_steps(EPISODE_STEPS);
-    let curve: Vec<u64> = (0..episodes).map(|_| episode(&mut env, &mut q, true)).collect();
+    let curve: Vec<u64> = (0..episodes)
+        .map(|_| episode(&mut env, &mut q, true))
+        .collect();
     let tests = 20;
     let tested: u64 = (0..tests).map(|_| episode(&mut env, &mut q, false)).sum();
     (q, curve, tested as f64 / tests as f64)
 }
 
-#[test]
-fn probe() {
-    for seed in 1..=6 {
-        for (name, config) in [
-            ("with", file_config()),
-            ("without", RelationalQConfig { knowledge: KnowledgeConfig::default(), ..file_config() }),
-        ] {
-            let (q, curve, tested) = run(config, seed, 150);
-            let mean = |c: &[u64]| c.iter().sum::<u64>() as f64 / c.len() as f64;
-            eprintln!(
-                "seed {seed} {name}: leaves {} first50 {:.0} mid {:.0} last50 {:.0} test {tested:.0}",
-                q.leaves(),
-                mean(&curve[..50]),
-                mean(&curve[50..100]),
-                mean(&curve[100..]),
-            );
-            if seed == 2 {
-                eprintln!("{}", q.rules_text().lines().take(40).collect::<Vec<_>>().join("\n"));
+/// Random motor pairs in the same world (the tabular test's baseline: about 811 steps an episode).
+fn random_steps(seed: u64, episodes: usize) -> f64 {
+    let mut env = EPuckEnv::new(seed).with_episode_steps(EPISODE_STEPS);
+    let mut dice = tether_emulator::rng::Rng::new(seed ^ 0x5EED);
+    let mut total = 0;
+    for _ in 0..episodes {
+        env.reset();
+        loop {
+            let step = env.step(dice.below(ACTIONS as u64) as usize).unwrap();
+            total += 1;
+            if step.terminated || step.truncated {
+                break;
             }
         }
     }
+    total as f64 / episodes as f64
+}
+
+#[test]
+fn the_relational_learner_learns_to_wander_and_writes_its_rules() {
+    const SEED: u64 = 1;
+    const EPISODES: usize = 150;
+    let (q, curve, tested) = run(file_config(), SEED, EPISODES);
+    let first = curve[..20].iter().sum::<u64>() as f64 / 20.0;
+    let random = random_steps(SEED, 20);
+    let text = q.rules_text();
+    eprintln!(
+        "{text}\nsteps/episode: first 20 training {first:.0}, greedy {tested:.0}, random {random:.0}"
+    );
+    assert!(
+        tested > 2.0 * random,
+        "greedy {tested:.0} vs random {random:.0}"
+    );
+    assert!(tested > first, "no progress: {first:.0} -> {tested:.0}");
+    assert!(q.leaves() > 8, "the tree did not grow: {}", q.leaves());
+    assert!(
+        text.contains("Table 2") && text.contains("FEEL NOWHERE NOWHERE"),
+        "{text}"
+    );
 }

@@ -212,3 +212,59 @@ fn save_load_round_trips_and_bad_input_is_refused() {
         Err(LearnError::BadKnowledge { .. })
     ));
 }
+
+/// Both sides: a wall near on the left pays for turning right, one near on the right for turning left,
+/// nothing seen pays nothing.
+fn both_side_lessons(q: &mut RelationalQ, episodes: usize) {
+    let left_near = state(Level::Near, Level::Nowhere, Level::Nowhere);
+    let right_near = state(Level::Nowhere, Level::Nowhere, Level::Near);
+    let clear = state(Level::Nowhere, Level::Nowhere, Level::Nowhere);
+    let mut dice = Rng::new(11);
+    for _ in 0..episodes {
+        for i in 0..12 {
+            let action = dice.below(ACTIONS as u64) as usize;
+            let (l, r) = EPuckEnv::motors_for(action).unwrap();
+            let (s, reward) = match i % 3 {
+                0 => (left_near, f64::from(u8::from(l > r))),
+                1 => (right_near, f64::from(u8::from(l < r))),
+                _ => (clear, 0.0),
+            };
+            q.learn(&Transition {
+                state: s,
+                action,
+                reward,
+                next_state: s,
+                terminal: true,
+            })
+            .unwrap();
+        }
+        q.end_episode().unwrap();
+    }
+}
+
+#[test]
+fn the_symmetry_knowledge_needs_fewer_leaves_for_the_same_lesson() {
+    let mut with = RelationalQ::new(STATES, ACTIONS, config(symmetry()), 1).unwrap();
+    let mut without =
+        RelationalQ::new(STATES, ACTIONS, config(KnowledgeConfig::default()), 1).unwrap();
+    both_side_lessons(&mut with, 200);
+    both_side_lessons(&mut without, 200);
+    let (a, b) = (with.leaves(), without.leaves());
+    eprintln!(
+        "leaves with {a}, without {b}\n{}\n{}",
+        with.rules_text(),
+        without.rules_text()
+    );
+    // One relational test says it all: "a side sensor is near and the action turns away from it".
+    assert_eq!(a, 2, "{}", with.rules_text());
+    assert!(b >= 4, "{}", without.rules_text());
+    // Both fit the lesson: turning away from either wall is worth about 1, everything else about 0.
+    for q in [&with, &without] {
+        let right_near = state(Level::Nowhere, Level::Nowhere, Level::Near);
+        assert!(
+            q.value(right_near, 3) > 0.8 && q.value(right_near, 15) < 0.2,
+            "{}",
+            q.rules_text()
+        );
+    }
+}
