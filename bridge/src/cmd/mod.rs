@@ -2,6 +2,7 @@
 use clap::{Parser, Subcommand};
 
 mod budget;
+mod compare;
 mod device;
 mod emulate;
 mod eval;
@@ -32,7 +33,8 @@ mod world;
     tether budget firmware/images/atmega328p/io-server-alice.elf     flash / RAM like the Arduino IDE\n  \
     tether world --world alice-x-maze --policy reflex                watch Alice drive in her maze\n  \
     tether train                                                    the default experiment into runs/\n  \
-    tether sweep experiments/frozen-lake-q.toml --seeds 3           its [sweep] grid, on every core\n\n\
+    tether sweep experiments/frozen-lake-q.toml --seeds 3           its [sweep] grid, on every core\n  \
+    tether compare experiments/epuck-episodic.toml experiments/epuck-relational.toml   side by side\n\n\
     Each command's --help is its manual."
 )]
 pub struct Cli {
@@ -45,6 +47,7 @@ enum Command {
     Train(train::Cmd),
     Eval(eval::Cmd),
     Sweep(sweep::Cmd),
+    Compare(compare::Cmd),
     Emulate(emulate::Cmd),
     Budget(budget::Cmd),
     Ports(ports::Cmd),
@@ -61,6 +64,7 @@ impl Cli {
             Command::Train(cmd) => cmd.run(),
             Command::Eval(cmd) => cmd.run(),
             Command::Sweep(cmd) => cmd.run(),
+            Command::Compare(cmd) => cmd.run(),
             Command::Emulate(cmd) => cmd.run(),
             Command::Budget(cmd) => cmd.run(),
             Command::Ports(cmd) => cmd.run(),

@@ -71,6 +71,7 @@
 //! the MCU's own learner supervised over the protocol, budget and evaluation in emulated minutes).
 
 pub mod checkpoint;
+pub mod compare;
 pub mod config;
 pub mod curve;
 pub mod defaults;

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use tether_emulator::world::alice::{AliceEnv, MazeKind, compact_q_state};
 use tether_emulator::world::copy_task::CopyTask;
 use tether_emulator::world::crawler::{Conditions, CrawlerEnv};
-use tether_emulator::world::epuck::{EPuckEnv, Speed};
+use tether_emulator::world::epuck::{Arena, EPuckEnv, Speed, Zone};
 use tether_emulator::world::frozen_lake::FrozenLake;
 use tether_emulator::world::holland_maze::{HollandMaze, MazeConfig};
 use tether_emulator::world::taxi::Taxi;
@@ -93,6 +93,45 @@ pub struct EPuckSpec {
     /// (only forward motion pays; a variant that stops a learner being paid for reversing blind).
     #[serde(default = "epuck_speed")]
     pub speed: String,
+    /// `training` (100 x 60 cm, default) or `test` (110 x 100 cm, the paper's test environment).
+    #[serde(default = "epuck_arena")]
+    pub arena: String,
+    /// Radius of the hidden zone, mm (0, the default: no zone). It is placed anew at each reset.
+    #[serde(default)]
+    pub zone_radius_mm: f64,
+    /// Reward for passing through the zone, once an episode.
+    #[serde(default = "epuck_zone_reward")]
+    pub zone_reward: f64,
+}
+
+fn epuck_arena() -> String {
+    "training".into()
+}
+
+fn epuck_zone_reward() -> f64 {
+    1.0
+}
+
+impl EPuckSpec {
+    /// The world itself (the registry boxes it; the e-puck's own runners want its fitness).
+    pub fn env(&self, seed: u64) -> Result<EPuckEnv, EnvError> {
+        let bad = |reason: String| EnvError::BadConfig { env: "epuck", reason };
+        if self.episode_steps == 0 {
+            return Err(bad("episode_steps must be at least 1".into()));
+        }
+        let speed = match self.speed.as_str() {
+            "absolute" => Speed::Absolute,
+            "forward" => Speed::Forward,
+            other => return Err(bad(format!("speed {other:?}: use absolute or forward"))),
+        };
+        let arena = Arena::by_name(&self.arena)
+            .ok_or_else(|| bad(format!("arena {:?}: use training or test", self.arena)))?;
+        let env = EPuckEnv::in_arena(arena, seed).with_episode_steps(self.episode_steps).with_speed(speed);
+        if self.zone_radius_mm == 0.0 {
+            return Ok(env);
+        }
+        env.with_zone(Zone { radius_mm: self.zone_radius_mm, reward: self.zone_reward })
+    }
 }
 
 fn epuck_speed() -> String {
@@ -106,19 +145,9 @@ fn epuck_episode() -> u64 {
 impl WorldSpec for EPuckSpec {
     const NAME: &'static str = "epuck";
     const ABOUT: &'static str =
-        "the e-puck of 004 in its 100 x 60 cm arena: 343 perception states, 25 motor pairs, eq. 9 reward, crash or episode_steps (800); speed = absolute | forward";
+        "the e-puck of 004 in its 100 x 60 cm arena: 343 perception states, 25 motor pairs, eq. 9 reward, crash or episode_steps (800); speed = absolute | forward, arena = training | test (110 x 100 cm), zone_radius_mm, zone_reward";
     fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
-        if self.episode_steps == 0 {
-            return Err(EnvError::BadConfig { env: "epuck", reason: "episode_steps must be at least 1".into() });
-        }
-        let speed = match self.speed.as_str() {
-            "absolute" => Speed::Absolute,
-            "forward" => Speed::Forward,
-            other => {
-                return Err(EnvError::BadConfig { env: "epuck", reason: format!("speed {other:?}: use absolute or forward") });
-            }
-        };
-        Ok(Box::new(EPuckEnv::new(seed).with_episode_steps(self.episode_steps).with_speed(speed)))
+        Ok(Box::new(self.env(seed)?))
     }
 }
 

@@ -55,6 +55,11 @@ pub trait Env: Send + std::fmt::Debug {
     fn save(&self) -> Option<serde_json::Value> {
         None
     }
+    /// The world's own score of the episode so far, beside the return, for runners to report: 004's
+    /// e-puck gives its trial's fitness (equations 7-8, `S + Delta`). `None` for worlds without one.
+    fn score(&self) -> Option<f64> {
+        None
+    }
     /// Continue from what [`Env::save`] wrote (between episodes; the next call is a reset).
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), EnvError> {
         let _ = saved;

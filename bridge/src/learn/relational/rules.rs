@@ -7,7 +7,10 @@ use super::epuck::action_words;
 use super::logic::{Literal, Show, Term};
 use super::tree::Node;
 use std::fmt::Write as _;
-use tether_emulator::world::epuck::{LEVELS, Level};
+use tether_emulator::world::epuck::{ACTIONS, LEVELS, Level};
+
+/// Tied best actions listed by name (more are counted).
+const SHOWN_TIES: usize = 2;
 
 /// Table 2 of the paper: (left, front, right) and the motors the relational learner chose.
 pub const TABLE_2: [([Level; 3], &str); 5] = [
@@ -139,14 +142,17 @@ pub fn table_2(q: &RelationalQ) -> Vec<String> {
     for (levels, paper) in TABLE_2 {
         let mirror = [levels[2], levels[1], levels[0]];
         let cell = |l: [Level; 3]| {
-            let s = state_of_levels(l);
-            let best = q.best(s);
-            let ties = if best.len() > 1 {
-                format!(" +{} tied", best.len() - 1)
-            } else {
-                String::new()
-            };
-            format!("{}{ties}", action_words(best[0]))
+            let best = q.best(state_of_levels(l));
+            match best.len() {
+                1 => action_words(best[0]),
+                n if n == ACTIONS => format!("no preference ({n} tied)"),
+                n if n <= SHOWN_TIES => best
+                    .iter()
+                    .map(|&a| action_words(a))
+                    .collect::<Vec<_>>()
+                    .join(" | "),
+                n => format!("{} +{} tied", action_words(best[0]), n - 1),
+            }
         };
         let words = |l: [Level; 3]| l.map(|x| x.name()).join(" ");
         out.push(format!(

@@ -12,6 +12,12 @@
 //!   reads CRASHED or the body meets a wall, and is cut (truncated) after [`EPISODE_STEPS`] = 800 steps,
 //!   the trial length of equation 8 (or another cap, [`EPuckEnv::with_episode_steps`]). A reset puts the robot at a random free pose (seeded) at least
 //!   the sensor range from every wall.
+//! * The hidden zone (section 4.2, [`Zone`], off unless [`EPuckEnv::with_zone`]): a disc placed at a
+//!   random free spot at each reset, which no sensor sees; the first step of an episode that ends
+//!   inside it adds the zone's reward (the zone term of the reward).
+//! * Fitness (equations 7-8, [`Fitness`]): per episode (one trial), `S = sum of T / 800` and
+//!   `Delta` = whether the zone was passed; equation 7's fitness is the sum of `S + Delta` over four
+//!   trials ([`Fitness::of_trials`]).
 
 use super::arena::Arena;
 use super::body::{DIAMETER_MM, EPuck, MAX_SPEED, RANGE_MM, READING_MAX, SENSORS};
@@ -35,6 +41,38 @@ const START_TRIES: usize = 1000;
 const FALLBACK_START: Vec2 = Vec2::new(125.0, 125.0);
 /// The world's name.
 const NAME: &str = "epuck";
+/// Trials that make equation 7's fitness.
+pub const FITNESS_TRIALS: usize = 4;
+
+/// The hidden zone: a disc on the floor the robot is rewarded for passing through.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Zone {
+    /// Radius, mm.
+    pub radius_mm: f64,
+    /// Reward added on the step the robot first enters it in an episode.
+    pub reward: f64,
+}
+
+/// Equations 7-8 for one trial (an episode).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Fitness {
+    /// Equation 8: the trial's gains `T` summed and divided by the trial's 800 steps.
+    pub s: f64,
+    /// Equation 7's `Delta`: the robot passed through the zone.
+    pub zone: bool,
+}
+
+impl Fitness {
+    /// `S + Delta`, the trial's share of equation 7.
+    pub fn total(self) -> f64 {
+        self.s + f64::from(u8::from(self.zone))
+    }
+
+    /// Equation 7: the sum of `S + Delta` over consecutive trials (the paper's four).
+    pub fn of_trials(trials: &[Fitness]) -> f64 {
+        trials.iter().map(|f| f.total()).sum()
+    }
+}
 
 /// Equation 9's trial gain for wheel speeds `left`, `right` (steps/s) and the eight readings.
 pub fn trial_gain(left: f64, right: f64, readings: &[f64; SENSORS]) -> f64 {
@@ -72,6 +110,10 @@ pub struct EPuckEnv {
     limit: u64,
     speed: Speed,
     over: bool,
+    zone: Option<Zone>,
+    zone_centre: Option<Vec2>,
+    zone_passed: bool,
+    gain_sum: f64,
 }
 
 impl EPuckEnv {
@@ -90,7 +132,32 @@ impl EPuckEnv {
             limit: EPISODE_STEPS,
             speed: Speed::Absolute,
             over: true,
+            zone: None,
+            zone_centre: None,
+            zone_passed: false,
+            gain_sum: 0.0,
         }
+    }
+
+    /// The same world with the hidden zone (placed anew at every [`Env::reset`]; a radius or reward
+    /// that is not a finite number >= 0 is refused).
+    pub fn with_zone(mut self, zone: Zone) -> Result<Self, EnvError> {
+        let ok = |x: f64| x.is_finite() && x >= 0.0;
+        if !ok(zone.radius_mm) || !ok(zone.reward) {
+            return Err(EnvError::BadConfig { env: NAME, reason: "the zone's radius and reward must be finite and >= 0".into() });
+        }
+        self.zone = Some(zone);
+        Ok(self)
+    }
+
+    /// Where the zone is this episode (none without a zone, or before the first reset).
+    pub fn zone_centre(&self) -> Option<Vec2> {
+        self.zone_centre
+    }
+
+    /// Equations 7-8 for the episode so far.
+    pub fn fitness(&self) -> Fitness {
+        Fitness { s: self.gain_sum / EPISODE_STEPS as f64, zone: self.zone_passed }
     }
 
     /// The same world with episodes cut after `steps` steps instead of [`EPISODE_STEPS`] (at least 1):
@@ -117,6 +184,8 @@ impl EPuckEnv {
         self.readings = self.robot.read_sensors();
         self.steps = 0;
         self.over = false;
+        self.zone_passed = false;
+        self.gain_sum = 0.0;
         Observation::Discrete(state_of(&self.readings))
     }
 
@@ -161,6 +230,11 @@ impl Env for EPuckEnv {
 
     fn reset(&mut self) -> Observation {
         let (p, heading) = self.random_start();
+        if self.zone.is_some() {
+            // Drawn only with a zone, so worlds without one keep their sequence of start poses.
+            let (centre, _) = self.random_start();
+            self.zone_centre = Some(centre);
+        }
         self.reset_at(p, heading)
     }
 
@@ -179,12 +253,26 @@ impl Env for EPuckEnv {
         let crashed = self.robot.contact() || groups(&self.readings).contains(&Level::Crashed);
         let truncated = !crashed && self.steps >= self.limit;
         self.over = crashed || truncated;
+        let t = gain(self.speed, left, right, &self.readings);
+        self.gain_sum += t;
+        let mut reward = t;
+        if let (Some(zone), Some(centre)) = (self.zone, self.zone_centre) {
+            let inside = self.robot.position().minus(centre).length() <= zone.radius_mm;
+            if inside && !self.zone_passed {
+                self.zone_passed = true;
+                reward += zone.reward;
+            }
+        }
         Ok(Step {
             observation: Observation::Discrete(state_of(&self.readings)),
-            reward: gain(self.speed, left, right, &self.readings),
+            reward,
             terminated: crashed,
             truncated,
         })
+    }
+
+    fn score(&self) -> Option<f64> {
+        Some(self.fitness().total())
     }
 
     fn save(&self) -> Option<serde_json::Value> {

@@ -1,10 +1,11 @@
 //! The e-puck of the relational Q-learning paper (004_97e26140aa8600e7.txt, section 4): a 70 mm
 //! differential-drive robot with eight IR proximity sensors (six on the front half, two at the back),
-//! learning to wander its 100 x 60 cm training arena without touching the walls.
+//! learning to wander its 100 x 60 cm training arena without touching the walls (and tested in its
+//! 110 x 100 cm test arena), rewarded for passing a hidden zone.
 //!
 //! The files: [`body`] (wheels, the sensors' placement and distance-to-reading curve), [`arena`] (the
-//! walls), [`perception`] (the paper's Table 1 levels and the packed state index), [`direct`] (the
-//! [`Env`](crate::world::Env): actions, the reward of equation 9, episodes). Rays and walls come from
+//! walls of both arenas), [`perception`] (the paper's Table 1 levels and the packed state index), [`direct`] (the
+//! [`Env`](crate::world::Env): actions, the reward of equation 9 and the zone, episodes, fitness). Rays and walls come from
 //! [`alice::geometry`](crate::world::alice::geometry). Every run is deterministic for its seed.
 
 pub mod arena;
@@ -15,7 +16,8 @@ pub mod perception;
 pub use arena::Arena;
 pub use body::{EPuck, SENSOR_ANGLES, SENSORS};
 pub use direct::{
-    ACTIONS, EPISODE_STEPS, EPuckEnv, MOTOR_CHOICES, STEP_S, Speed, gain, trial_gain,
+    ACTIONS, EPISODE_STEPS, EPuckEnv, FITNESS_TRIALS, Fitness, MOTOR_CHOICES, STEP_S, Speed, Zone,
+    gain, trial_gain,
 };
 pub use perception::{LEVELS, Level, STATES, state_of};
 

@@ -198,3 +198,54 @@ fn starts_are_free_and_inside_the_arena() {
         assert_eq!(groups(&env.readings()), [Level::Nowhere; 3]);
     }
 }
+
+#[test]
+fn the_test_arena_is_110_by_100_cm_with_obstacles_and_free_starts() {
+    let arena = Arena::test();
+    assert_eq!((arena.width, arena.depth), (1100.0, 1000.0));
+    assert_eq!(arena.blocks.len(), 3);
+    // Inside a block is never free; the open middle of the right half is.
+    assert!(!arena.is_free(Vec2::new(350.0, 300.0), 0.0));
+    assert!(arena.is_free(Vec2::new(950.0, 200.0), RANGE_MM));
+    assert!(Arena::by_name("test").is_some() && Arena::by_name("maze").is_none());
+    let mut env = EPuckEnv::in_arena(Arena::test(), 4);
+    for _ in 0..20 {
+        env.reset();
+        let p = env.robot().position();
+        assert!(env.robot().arena().is_free(p, RANGE_MM), "start {p:?}");
+    }
+}
+
+#[test]
+fn the_hidden_zone_pays_once_per_episode_and_counts_in_the_fitness() {
+    use super::direct::{Fitness, Zone};
+    let zone = Zone { radius_mm: 2000.0, reward: 3.0 };
+    assert!(EPuckEnv::new(1).with_zone(Zone { radius_mm: f64::NAN, reward: 1.0 }).is_err());
+    let mut env = EPuckEnv::new(1).with_zone(zone).unwrap();
+    env.reset();
+    assert!(env.zone_centre().is_some());
+    // A zone larger than the arena: the first step is inside, and pays the zone's reward once.
+    let forward = straight(200.0);
+    let first = env.step(forward).unwrap();
+    let second = env.step(forward).unwrap();
+    let t = |s: &crate::world::Step| s.reward;
+    assert!(t(&first) > 3.0 && t(&second) < 1.0, "{} {}", t(&first), t(&second));
+    let f = env.fitness();
+    assert!(f.zone);
+    // Equation 8: the gains over the trial's 800 steps (the zone's reward is not a gain).
+    let gains = t(&first) - 3.0 + t(&second);
+    assert!((f.s - gains / 800.0).abs() < 1e-12);
+    assert_eq!(env.score(), Some(f.total()));
+    assert_eq!(Fitness::of_trials(&[f; 4]), 4.0 * f.total());
+    // A new episode forgets the pass; with a zone of radius 0 nothing is ever passed.
+    env.reset();
+    assert!(!env.fitness().zone);
+    let mut none = EPuckEnv::new(1).with_zone(Zone { radius_mm: 0.0, reward: 3.0 }).unwrap();
+    none.reset();
+    assert!(none.step(forward).unwrap().reward < 1.0);
+    // Without a zone the start poses are those of a world that never had one.
+    let (mut a, mut b) = (EPuckEnv::new(9), EPuckEnv::new(9));
+    a.reset();
+    b.reset();
+    assert_eq!(a.robot().position(), b.robot().position());
+}
