@@ -115,3 +115,52 @@ fn the_relational_learner_learns_to_wander_and_writes_its_rules() {
         "{text}"
     );
 }
+
+#[test]
+fn a_run_of_the_experiment_file_writes_rules_txt_and_its_summary_lines() {
+    use tether_bridge::experiment::direct::DirectRun;
+    use tether_bridge::experiment::monitor::Silent;
+    use tether_bridge::experiment::overrides::{apply, parse_assignment};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../experiments/epuck-relational.toml"
+    );
+    let exp = tether_bridge::experiment::load_file(path.as_ref()).unwrap();
+    let set: Vec<_> = [
+        "budget.episodes=3",
+        "eval.episodes=1",
+        "world.episode_steps=200",
+        "log.plots=false",
+    ]
+    .iter()
+    .map(|s| parse_assignment(s).unwrap())
+    .collect();
+    let exp = apply(&exp, &set, "test").unwrap();
+    let dir = std::env::temp_dir().join(format!("tether-epuck-relational-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut run = DirectRun::create(&exp, &dir).unwrap();
+    assert!(run.learn(&mut Silent, None).unwrap());
+    let summary = run.finish(&mut Silent).unwrap();
+    let rules = std::fs::read_to_string(dir.join("rules.txt")).unwrap();
+    assert!(
+        rules.starts_with("relational-q: ") && rules.contains("opposite_action_to_sensor"),
+        "{rules}"
+    );
+    assert!(
+        summary
+            .notes
+            .iter()
+            .any(|n| n.starts_with("relational-q tree: ")),
+        "{:?}",
+        summary.notes
+    );
+    assert!(
+        summary
+            .notes
+            .iter()
+            .any(|n| n.starts_with("FEEL NOWHERE NOWHERE")),
+        "{:?}",
+        summary.notes
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

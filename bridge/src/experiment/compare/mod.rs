@@ -23,6 +23,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 use tether_emulator::world::Env;
 
+/// How near its final level a curve must come to count as settled (a fraction of that level).
+const SETTLED: f64 = 0.1;
+
 /// The report's file name in the output folder.
 pub const REPORT: &str = "compare.txt";
 
@@ -83,8 +86,9 @@ pub struct Figures {
     /// Mean world score over the last tenth of training and over the test, where the world has one.
     pub score: Option<(f64, f64)>,
     /// The first training episode where the moving mean (over the plan's window) of the seeds' mean
-    /// steps reaches 90 % of its level over the last tenth: how fast it converges.
-    pub converged_at: Option<u64>,
+    /// steps comes within 10 % of its level over the last tenth, from above or below: how fast it
+    /// settles (a curve that falls, as a learner that learns to crash does, settles too).
+    pub settled_at: Option<u64>,
 }
 
 /// Run `contestants` (each with its test-phase version) for the plan's seeds, in parallel.
@@ -222,9 +226,9 @@ pub fn figures(contestants: &[Experiment], records: &[RunRecord], plan: &Plan) -
             let split = train.min(steps.len());
             let last = mean(&steps[split.saturating_sub(tenth)..split]);
             let smooth = moving(&steps[..split], plan.window);
-            let converged_at = smooth
+            let settled_at = smooth
                 .iter()
-                .position(|&s| s >= 0.9 * last)
+                .position(|&s| (s - last).abs() <= SETTLED * last)
                 .map(|i| i as u64 + 1);
             Figures {
                 name: exp.body.name.clone(),
@@ -238,7 +242,7 @@ pub fn figures(contestants: &[Experiment], records: &[RunRecord], plan: &Plan) -
                         mean(&s[split..]),
                     )
                 }),
-                converged_at,
+                settled_at,
             }
         })
         .collect()
@@ -272,11 +276,11 @@ pub fn report(figures: &[Figures], plan: &Plan) -> String {
         "first tenth",
         "last tenth",
         "test",
-        "90 % at ep.",
+        "settled at",
         "score last tenth/test"
     );
     for f in figures {
-        let conv = f.converged_at.map_or("-".into(), |e| e.to_string());
+        let conv = f.settled_at.map_or("-".into(), |e| e.to_string());
         let score = f
             .score
             .map_or("-".into(), |(a, b)| format!("{a:.3} / {b:.3}"));
@@ -382,7 +386,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn moving_means_and_convergence_points() {
+    fn moving_means() {
         assert_eq!(moving(&[2.0, 4.0, 6.0, 8.0], 2), vec![2.0, 3.0, 5.0, 7.0]);
         assert_eq!(moving(&[1.0], 0), vec![1.0]);
     }

@@ -49,7 +49,7 @@ pub const PLAIN_MODES: [&str; 6] = [
 ];
 
 /// The background knowledge, as in `[learner.knowledge]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct KnowledgeConfig {
     /// Ground facts (`is_left_sensor(left_pair).`).
@@ -65,17 +65,6 @@ pub struct KnowledgeConfig {
     /// The tests a leaf may try ([`language`]); empty means [`PLAIN_MODES`].
     #[serde(default)]
     pub modes: Vec<String>,
-}
-
-impl Default for KnowledgeConfig {
-    fn default() -> Self {
-        Self {
-            facts: Vec::new(),
-            rules: Vec::new(),
-            types: Vec::new(),
-            modes: Vec::new(),
-        }
-    }
 }
 
 /// Parameters, as in the experiment file (`[learner] name = "relational-q"`).
