@@ -1,6 +1,7 @@
-//! Relational Q-learning on the e-puck (004_97e26140aa8600e7.txt): the learner of
-//! experiments/epuck-relational.toml against the same learner without its background knowledge
-//! (the plain modes only), fixed seeds.
+//! Relational Q-learning on the e-puck (004_97e26140aa8600e7.txt) with the settings of
+//! experiments/epuck-relational.toml, fixed seed: it learns to wander (greedy steps per episode against
+//! a random policy's), and a run of the file writes its rules. (That the symmetry knowledge needs fewer
+//! leaves than the plain language is the unit test in bridge/src/learn/relational/tests.rs.)
 
 use tether_bridge::learn::relational::{RelationalQ, RelationalQConfig};
 use tether_bridge::learn::{Learner, Transition};
@@ -57,14 +58,7 @@ fn episode(env: &mut EPuckEnv, q: &mut RelationalQ, learn: bool) -> u64 {
     }
 }
 
-fn run(mut config: RelationalQConfig, seed: u64, episodes: usize) -> (RelationalQ, Vec<u64>, f64) {
-    if let Ok(v) = std::env::var("TREE") {
-        let p: Vec<f64> = v.split(',').map(|x| x.parse().unwrap()).collect();
-        config.tree.min_samples = p[0] as u64;
-        config.tree.f_threshold = p[1];
-        config.tree.max_leaves = p[2] as usize;
-        config.tree.min_side = p[3] as u64;
-    }
+fn run(config: RelationalQConfig, seed: u64, episodes: usize) -> (RelationalQ, Vec<u64>, f64) {
     let mut q = RelationalQ::new(STATES, ACTIONS, config, seed).unwrap();
     let mut env = EPuckEnv::new(seed).with_episode_steps(EPISODE_STEPS);
     let curve: Vec<u64> = (0..episodes)
