@@ -86,8 +86,9 @@ pub struct Figures {
     /// Mean world score over the last tenth of training and over the test, where the world has one.
     pub score: Option<(f64, f64)>,
     /// The first training episode where the moving mean (over the plan's window) of the seeds' mean
-    /// steps comes within 10 % of its level over the last tenth, from above or below: how fast it
-    /// settles (a curve that falls, as a learner that learns to crash does, settles too).
+    /// steps, once its window is full, comes within 10 % of its level over the last tenth, from above
+    /// or below: how fast it settles (a curve that falls, as a learner that learns to crash does,
+    /// settles too).
     pub settled_at: Option<u64>,
 }
 
@@ -228,8 +229,10 @@ pub fn figures(contestants: &[Experiment], records: &[RunRecord], plan: &Plan) -
             let smooth = moving(&steps[..split], plan.window);
             let settled_at = smooth
                 .iter()
-                .position(|&s| (s - last).abs() <= SETTLED * last)
-                .map(|i| i as u64 + 1);
+                .enumerate()
+                .skip(plan.window.saturating_sub(1))
+                .find(|(_, s)| (*s - last).abs() <= SETTLED * last)
+                .map(|(i, _)| i as u64 + 1);
             Figures {
                 name: exp.body.name.clone(),
                 learner: exp.learner.name.clone(),
@@ -384,6 +387,56 @@ pub fn run_into(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const FILE: &str = "name = \"x\"\nseed = 1\n[world]\nname = \"frozen-lake\"\n[learner]\nname = \"q-learning\"\n\
+        alpha = 0.1\ngamma = 0.9\n[learner.exploration]\npolicy = \"epsilon-greedy\"\n\
+        epsilon = { kind = \"constant\", value = 0.1 }\n[budget]\nepisodes = 1\n";
+
+    fn record(seed: u64, steps: impl Iterator<Item = u64>) -> RunRecord {
+        let episodes = steps
+            .map(|s| Episode {
+                steps: s,
+                ret: 0.0,
+                score: Some(1.0),
+            })
+            .collect();
+        RunRecord {
+            name: "x".into(),
+            seed,
+            episodes,
+            rules: None,
+        }
+    }
+
+    #[test]
+    fn figures_average_the_seeds_and_find_where_the_curve_settles() {
+        let exp = crate::experiment::load_str(FILE, "test").unwrap();
+        let plan = Plan {
+            train: 100,
+            test: 10,
+            seeds: 2,
+            test_set: Vec::new(),
+            window: 10,
+            jobs: 1,
+        };
+        // Two seeds whose mean rises by 10 a step to 500 at episode 50, then stays; the test is at 400.
+        let rise = |k: u64| {
+            (1..=100)
+                .map(move |e| (e.min(50) * 10 + k) as u64)
+                .chain(std::iter::repeat_n(400 + k, 10))
+        };
+        let records = [
+            record(1, rise(0).map(|s| s - 5)),
+            record(2, rise(0).map(|s| s + 5)),
+        ];
+        let f = &figures(&[exp], &records, &plan)[0];
+        assert_eq!((f.last_tenth, f.test), (500.0, 400.0));
+        assert_eq!(f.first_tenth, 55.0);
+        // The 10-episode moving mean first reaches 450 (within 10 % of 500) at episode 50.
+        assert_eq!(f.settled_at, Some(50));
+        assert_eq!(f.score, Some((1.0, 1.0)));
+        assert!(report(std::slice::from_ref(f), &plan).contains("q-learning"));
+    }
 
     #[test]
     fn moving_means() {
