@@ -422,7 +422,7 @@ mod tests {
         // Two seeds whose mean rises by 10 a step to 500 at episode 50, then stays; the test is at 400.
         let rise = |k: u64| {
             (1..=100)
-                .map(move |e| (e.min(50) * 10 + k) as u64)
+                .map(move |e| e.min(50) * 10 + k)
                 .chain(std::iter::repeat_n(400 + k, 10))
         };
         let records = [
