@@ -3,6 +3,7 @@ use clap::{Parser, Subcommand};
 
 mod budget;
 mod camera;
+mod compare;
 mod device;
 mod emulate;
 mod eval;
@@ -34,7 +35,8 @@ mod world;
     tether world --world alice-x-maze --policy reflex                watch Alice drive in her maze\n  \
     tether train                                                    the default experiment into runs/\n  \
     tether sweep experiments/frozen-lake-q.toml --seeds 3           its [sweep] grid, on every core\n  \
-    tether camera --sim                                             camera reward processes (iceoryx2)\n\n\
+    tether camera --sim                                             camera reward processes (iceoryx2)\n  \
+    tether compare experiments/epuck-episodic.toml experiments/epuck-relational.toml   side by side\n\n\
     Each command's --help is its manual."
 )]
 pub struct Cli {
@@ -47,6 +49,7 @@ enum Command {
     Train(train::Cmd),
     Eval(eval::Cmd),
     Sweep(sweep::Cmd),
+    Compare(compare::Cmd),
     Emulate(emulate::Cmd),
     Budget(budget::Cmd),
     Ports(ports::Cmd),
@@ -64,6 +67,7 @@ impl Cli {
             Command::Train(cmd) => cmd.run(),
             Command::Eval(cmd) => cmd.run(),
             Command::Sweep(cmd) => cmd.run(),
+            Command::Compare(cmd) => cmd.run(),
             Command::Emulate(cmd) => cmd.run(),
             Command::Budget(cmd) => cmd.run(),
             Command::Ports(cmd) => cmd.run(),
