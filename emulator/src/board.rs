@@ -121,6 +121,9 @@ pub trait Board: Send + std::fmt::Debug {
     fn run_until(&mut self, cycle: u64) -> Result<BoardStop, EmuError>;
     /// Power-cycle the chip: the cycle counter restarts at 0; flash and EEPROM are kept.
     fn reset(&mut self);
+    /// Fill data RAM with a power-on pattern (undefined on a chip; [`Board::reset`] clears it): call it
+    /// after a reset, before the first instruction, to see whether the firmware sets what it uses.
+    fn fill_power_on_ram(&mut self, ram: crate::power_on_ram::PowerOnRam);
     /// Move the bytes the firmware transmitted, each with the cycle its stop bit ended, into `out`.
     fn drain_uart_output(&mut self, out: &mut Vec<(u64, u8)>);
     /// Finish sending the byte the transmitter holds, now, as if its frame had ended: for a board that
@@ -191,6 +194,9 @@ impl Board for Atmega328p {
     }
     fn reset(&mut self) {
         Atmega328p::reset(self);
+    }
+    fn fill_power_on_ram(&mut self, ram: crate::power_on_ram::PowerOnRam) {
+        Atmega328p::fill_power_on_ram(self, ram);
     }
     fn drain_uart_output(&mut self, out: &mut Vec<(u64, u8)>) {
         out.extend(self.uart_output());
@@ -278,6 +284,9 @@ impl Board for Pic16f877 {
     }
     fn reset(&mut self) {
         Pic16f877::reset(self);
+    }
+    fn fill_power_on_ram(&mut self, ram: crate::power_on_ram::PowerOnRam) {
+        Pic16f877::fill_power_on_ram(self, ram);
     }
     fn drain_uart_output(&mut self, out: &mut Vec<(u64, u8)>) {
         out.extend(self.uart_output());

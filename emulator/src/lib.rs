@@ -12,6 +12,7 @@ pub mod error;
 pub mod image;
 pub mod opcode_table;
 pub mod pic14;
+pub mod power_on_ram;
 pub mod rng;
 pub mod scheduler;
 pub mod world;

@@ -93,6 +93,7 @@
 #define PERIOD_MAX_MS 60000u
 #define MINUTE_MS 60000u
 /* The paper's parameters, in force until a LearnStart or a PolicyLoad. */
+#define PAPER_Q_INIT 0u
 #define PAPER_Q_MAX 240u
 #define PAPER_THETA_Q 100u
 #define PAPER_V_HIGH 64u
@@ -553,6 +554,35 @@ static uint8_t cycle_due(void)
     return 1u;
 }
 
+/* The first value of every variable of the main loop and the learner: RAM is undefined at power-on
+ * and sdcc's pic14 start-up only copies initialised variables (cq_period_ms, the PRNG), so nothing
+ * else may count on being zero (a queue length of garbage made ee_flush spin for ever). Called with
+ * interrupts still off. */
+static void first_values(void)
+{
+    cq_mode = MODE_IDLE;
+    cq_state = 0u;
+    cq_action = 0u;
+    cq_have_prev = 0u;
+    cq_steps = 0u;
+    elapsed_ms = 0u;
+    minute_ms = 0u;
+    minute_sum = 0;
+    ticks_seen = 0u;
+    ee_q_len = 0u;
+    ee_q_pos = 0u;
+    step_reward = 0;
+    cq_q_init = PAPER_Q_INIT;
+    cq_q_max = PAPER_Q_MAX;
+    cq_theta_q = PAPER_THETA_Q;
+    cq_v_high = PAPER_V_HIGH;
+    cq_gamma_high = PAPER_GAMMA_HIGH;
+    cq_v_low = PAPER_V_LOW;
+    cq_gamma_low = PAPER_GAMMA_LOW;
+    cq_table_init();
+    cq_wire_init();
+}
+
 /* sdcc wants void main; C99 hosted and avr-gcc want int (it never returns). */
 #if defined(__SDCC)
 void main(void)
@@ -560,13 +590,8 @@ void main(void)
 int main(void)
 #endif
 {
+    first_values();
     hal_init();
-    cq_q_max = PAPER_Q_MAX;
-    cq_theta_q = PAPER_THETA_Q;
-    cq_v_high = PAPER_V_HIGH;
-    cq_gamma_high = PAPER_GAMMA_HIGH;
-    cq_v_low = PAPER_V_LOW;
-    cq_gamma_low = PAPER_GAMMA_LOW;
     cq_minutes = hal_ee_read(CQ_EE_MINUTES_ADDR);
     if (cq_minutes > CQ_EE_MINUTES) {
         cq_minutes = 0u;

@@ -56,6 +56,16 @@ static void rx_reset(void)
     rx_crc_hi = (uint8_t)(CRC_INIT >> 8);
 }
 
+void cq_wire_init(void)
+{
+    rx_reset();
+    cq_rx_len = 0u;
+    cq_tx_len = 0u;
+    cq_rd_pos = 0u;
+    cq_rd_bad = 0u;
+    cq_v32 = 0u;
+}
+
 /* Stores a decoded byte; 0 if the buffer is full (the frame is then dropped). */
 static uint8_t rx_store(uint8_t b)
 {

@@ -54,6 +54,10 @@ extern uint8_t cq_rd_pos;
 /** Set by a read past the payload or a malformed varint. */
 extern uint8_t cq_rd_bad;
 
+/** Every first value of the wire path (decoder state, buffer lengths, reader): RAM is undefined at
+ * power-on and sdcc's pic14 start-up clears nothing, so main calls this before the first byte. */
+void cq_wire_init(void);
+
 /** Feeds one received byte; returns a CQ_RX_* result. */
 uint8_t cq_rx_byte(uint8_t b);
 

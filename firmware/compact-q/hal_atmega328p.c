@@ -49,6 +49,13 @@ ISR(TIMER1_COMPA_vect)
 
 void hal_init(void)
 {
+    /* First values here, not from the C start-up: sdcc's pic14 start-up clears no RAM (it only copies
+     * initialised variables), and the chip's RAM is undefined at power-on. Before interrupts go on. */
+    hal_ring_head = 0u;
+    hal_ring_tail = 0u;
+    hal_rx_lost = 0u;
+    hal_ticks = 0u;
+    tick_us = 0u;
     PORTB = 0u;
     DDRB = CQ_MOTOR_MASK | CQ_STEP_MARKER;
     UBRR0H = 0u;

@@ -69,6 +69,13 @@ void isr(void) __interrupt 0
 
 void hal_init(void)
 {
+    /* First values here, not from the C start-up: sdcc's pic14 start-up clears no RAM (it only copies
+     * initialised variables), and the chip's RAM is undefined at power-on. Before interrupts go on. */
+    hal_ring_head = 0u;
+    hal_ring_tail = 0u;
+    hal_rx_lost = 0u;
+    hal_ticks = 0u;
+    tick_us = 0u;
     PORTB = 0u;
     TRISB = 0u;
     TRISA = TRISA_ALL_IN;

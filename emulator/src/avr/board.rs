@@ -463,4 +463,11 @@ impl Atmega328p {
     pub fn sram(&self) -> &[u8] {
         &self.io.sram()[..]
     }
+
+    /// Sets all of SRAM to `ram`'s pattern: after a reset, before the first instruction, it shows
+    /// whether the firmware's start-up sets what it uses (avr-gcc's crt clears .bss and copies
+    /// .data; code built otherwise may not).
+    pub fn fill_power_on_ram(&mut self, ram: crate::power_on_ram::PowerOnRam) {
+        ram.apply(&mut self.io.sram_mut()[..]);
+    }
 }

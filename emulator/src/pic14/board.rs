@@ -105,6 +105,12 @@ impl Pic16f877 {
         self.io.fill_ram(value);
     }
 
+    /// Sets every general-purpose RAM byte to `ram`'s pattern (as [`Pic16f877::fill_ram`]: after a
+    /// reset, before the first instruction).
+    pub fn fill_power_on_ram(&mut self, ram: crate::power_on_ram::PowerOnRam) {
+        self.io.fill_power_on_ram(ram);
+    }
+
     /// Run until the cycle counter reaches `limit` (an instruction that starts before it finishes past
     /// it), or the watchdog resets the chip, or the core sleeps with nothing to wake it.
     pub fn run_until(&mut self, limit: u64) -> Result<RunStop, EmuError> {

@@ -260,6 +260,11 @@ impl Io {
         self.ram.fill(value);
     }
 
+    /// Sets the general-purpose RAM to a power-on pattern.
+    pub fn fill_power_on_ram(&mut self, ram: crate::power_on_ram::PowerOnRam) {
+        ram.apply(&mut self.ram[..]);
+    }
+
     /// The general-purpose RAM, indexed by canonical 9-bit address (0x70..0x7F for the shared area).
     pub fn ram(&self) -> &[u8; DATA_SPACE] {
         &self.ram

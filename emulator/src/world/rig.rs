@@ -168,6 +168,9 @@ impl Board for Rig {
             let _ = world.attach(self.board.as_mut());
         }
     }
+    fn fill_power_on_ram(&mut self, ram: crate::power_on_ram::PowerOnRam) {
+        self.board.fill_power_on_ram(ram);
+    }
     fn drain_uart_output(&mut self, out: &mut Vec<(u64, u8)>) {
         self.board.drain_uart_output(out);
     }

@@ -54,6 +54,7 @@ int main(void)
 {
     static char line[4096];
     static uint8_t bytes[2048];
+    cq_wire_init();
     while (fgets(line, sizeof line, stdin) != NULL) {
         int n;
         int i;

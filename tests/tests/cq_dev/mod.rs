@@ -11,6 +11,7 @@ use tether_emulator::avr::Atmega328p;
 use tether_emulator::image::pic14::{parse_hex, parse_map_symbols};
 use tether_emulator::image::{Image, MemoryLimits};
 use tether_emulator::pic14::Pic16f877;
+use tether_emulator::power_on_ram::PowerOnRam;
 use tether_protocol::{Body, Envelope, FrameError, HostDecoder, LearnParams, MAX_FRAME, encode};
 use tether_tests::repo_root;
 
@@ -108,6 +109,8 @@ pub struct Dev {
     pub keep_marks: bool,
     /// Deepest PIC hardware stack seen (levels), or 0 on the AVR.
     pub max_hw_stack: u8,
+    /// What RAM holds after each power-on (undefined on a chip; the emulator clears it).
+    pub power_on: PowerOnRam,
 }
 
 /// Cycles between two looks at the UART.
@@ -159,6 +162,22 @@ impl Dev {
             marks: Vec::new(),
             keep_marks: false,
             max_hw_stack: 0,
+            power_on: PowerOnRam::Zero,
+        }
+    }
+
+    /// Loads the committed image with RAM as `ram` at power-on, and after every power cycle.
+    pub fn with_ram(mcu: Mcu, ram: PowerOnRam) -> Self {
+        let mut dev = Self::new(mcu);
+        dev.power_on = ram;
+        dev.fill_ram();
+        dev
+    }
+
+    fn fill_ram(&mut self) {
+        match &mut self.chip {
+            Chip::Pic(b) => b.fill_power_on_ram(self.power_on),
+            Chip::Avr(b) => b.fill_power_on_ram(self.power_on),
         }
     }
 
@@ -489,6 +508,7 @@ impl Dev {
                 b.load_eeprom(&eeprom).expect("the EEPROM fits");
             }
         }
+        self.fill_ram();
         self.decoder = HostDecoder::new();
         self.partial.clear();
         self.inbox.clear();
