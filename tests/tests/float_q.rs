@@ -6,6 +6,7 @@
 
 use tether_emulator::image::pic14::parse_hex;
 use tether_emulator::pic14::{Pic16f877, Port, RunStop};
+use tether_emulator::power_on_ram::PowerOnRam;
 use tether_tests::repo_root;
 
 /// RB4: the image toggles it between operations.
@@ -110,6 +111,52 @@ fn float_operations_cost_on_the_pic() {
             *c > fsmul && *c > fsdiv,
             "expf {c} vs fsmul {fsmul}, fsdiv {fsdiv}"
         );
+    }
+}
+
+/// The image's results, written every pass (fq_ops.c): the last `fr` and `lt`.
+const RESULTS: [(&str, u16); 2] = [("_fr", 4), ("_lt", 1)];
+
+/// The image run from power-on RAM `ram`: every marker toggle's cycle, and the result bytes.
+fn ops_run(ram: PowerOnRam) -> (Vec<u64>, Vec<u8>) {
+    let hex = repo_root().join("firmware/images/pic16f877/float-q-ops.hex");
+    let bytes = std::fs::read(&hex).expect("the committed image");
+    let img = parse_hex(&bytes).expect("the image parses");
+    let mut board = Pic16f877::new();
+    board.load_flash(&img.words).expect("the image fits");
+    board.set_config(img.config.expect("a configuration word"));
+    board.fill_power_on_ram(ram);
+    assert_eq!(board.run_until(RUN_CYCLES).expect("runs"), RunStop::CycleLimit);
+    let marks = board
+        .pin_changes()
+        .filter(|c| c.port == Port::B && c.bit == MARKER_BIT)
+        .map(|c| c.cycle)
+        .collect();
+    let map = std::fs::read_to_string(hex.with_extension("map")).expect("the map");
+    let results = RESULTS
+        .iter()
+        .flat_map(|&(name, len)| {
+            let at = data_symbol(&map, name);
+            (0..len).map(move |i| at + i)
+        })
+        .map(|addr| board.register(addr))
+        .collect();
+    (marks, results)
+}
+
+#[test]
+fn float_operations_do_not_depend_on_power_on_ram() {
+    // sdcc's pic14 start-up copies fa, fb and ub and clears nothing: the helpers' temporaries start
+    // as whatever the chip holds. Each operation must cost and give the same from any RAM.
+    let want = ops_run(PowerOnRam::Zero);
+    assert!(want.0.len() > 2 * MARKS_PER_LOOP);
+    for ram in [
+        PowerOnRam::Fill(0xFF),
+        PowerOnRam::Fill(0xA5),
+        PowerOnRam::Seeded(1),
+        PowerOnRam::Seeded(2),
+    ] {
+        assert_eq!(ops_run(ram), want, "float-q-ops from {ram} RAM against cleared RAM");
     }
 }
 
