@@ -556,8 +556,10 @@ static uint8_t cycle_due(void)
 
 /* The first value of every variable of the main loop and the learner: RAM is undefined at power-on
  * and sdcc's pic14 start-up only copies initialised variables (cq_period_ms, the PRNG), so nothing
- * else may count on being zero (a queue length of garbage made ee_flush spin for ever). Called with
- * interrupts still off. */
+ * else may count on being zero (a queue length of garbage made ee_flush spin for ever). None of these
+ * is the interrupt's (hal_init sets its own), so this runs after hal_init: the timer then starts as
+ * early after reset as before, and the learning cycles keep their phase against the world's ticks
+ * (the main job's figures depend on it, docs/REPRODUCTION.md). */
 static void first_values(void)
 {
     cq_mode = MODE_IDLE;
@@ -590,8 +592,8 @@ void main(void)
 int main(void)
 #endif
 {
-    first_values();
     hal_init();
+    first_values();
     cq_minutes = hal_ee_read(CQ_EE_MINUTES_ADDR);
     if (cq_minutes > CQ_EE_MINUTES) {
         cq_minutes = 0u;

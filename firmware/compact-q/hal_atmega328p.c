@@ -49,13 +49,6 @@ ISR(TIMER1_COMPA_vect)
 
 void hal_init(void)
 {
-    /* First values here, not from the C start-up: sdcc's pic14 start-up clears no RAM (it only copies
-     * initialised variables), and the chip's RAM is undefined at power-on. Before interrupts go on. */
-    hal_ring_head = 0u;
-    hal_ring_tail = 0u;
-    hal_rx_lost = 0u;
-    hal_ticks = 0u;
-    tick_us = 0u;
     PORTB = 0u;
     DDRB = CQ_MOTOR_MASK | CQ_STEP_MARKER;
     UBRR0H = 0u;
@@ -69,6 +62,14 @@ void hal_init(void)
     TCCR1A = 0u;
     TCCR1B = (uint8_t)((1u << WGM12) | (1u << CS11));
     TIMSK1 = (uint8_t)(1u << OCIE1A);
+    /* First values here, not from the C start-up: sdcc's pic14 start-up clears no RAM (it only copies
+     * initialised variables), and the chip's RAM is undefined at power-on. Before interrupts go on,
+     * after the timer starts (its phase from reset stays what it was before these lines). */
+    hal_ring_head = 0u;
+    hal_ring_tail = 0u;
+    hal_rx_lost = 0u;
+    hal_ticks = 0u;
+    tick_us = 0u;
     sei();
 }
 

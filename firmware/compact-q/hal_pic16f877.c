@@ -69,13 +69,6 @@ void isr(void) __interrupt 0
 
 void hal_init(void)
 {
-    /* First values here, not from the C start-up: sdcc's pic14 start-up clears no RAM (it only copies
-     * initialised variables), and the chip's RAM is undefined at power-on. Before interrupts go on. */
-    hal_ring_head = 0u;
-    hal_ring_tail = 0u;
-    hal_rx_lost = 0u;
-    hal_ticks = 0u;
-    tick_us = 0u;
     PORTB = 0u;
     TRISB = 0u;
     TRISA = TRISA_ALL_IN;
@@ -91,6 +84,14 @@ void hal_init(void)
     TMR1L = 0u;
     TMR1H = 0u;
     T1CON = T1CON_TMR1ON_MASK;
+    /* First values here, not from the C start-up: sdcc's pic14 start-up clears no RAM (it only copies
+     * initialised variables), and the chip's RAM is undefined at power-on. Before interrupts go on,
+     * after the timer starts (its phase from reset stays what it was before these lines). */
+    hal_ring_head = 0u;
+    hal_ring_tail = 0u;
+    hal_rx_lost = 0u;
+    hal_ticks = 0u;
+    tick_us = 0u;
     PIE1 = PIE1_RCIE_MASK | PIE1_CCP1IE_MASK;
     INTCON = INTCON_PEIE_MASK | INTCON_GIE_MASK;
 }

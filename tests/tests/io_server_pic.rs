@@ -10,6 +10,7 @@ use std::collections::HashMap;
 use io_pic_dev::{BYTE_CYCLES, Dev, HZ};
 use tether_bridge::session::DeviceInfo;
 use tether_emulator::board::{Pin, PinEdge, PortName};
+use tether_emulator::power_on_ram::PowerOnRam;
 use tether_emulator::rng::Rng;
 use tether_emulator::world::WiredWorld;
 use tether_emulator::world::alice::MazeKind;
@@ -1545,8 +1546,13 @@ fn random_requests_and_broken_frames_leave_it_answering() {
 #[test]
 fn it_starts_right_whatever_ram_holds_at_power_on() {
     // sdcc's pic14 start-up copies initial values and clears nothing else: whatever the firmware
-    // needs at zero it must set itself. Power-on RAM is undefined; try two patterns.
-    for pattern in [0xFFu8, 0xA5] {
+    // needs at zero it must set itself. Power-on RAM is undefined; try constant and seeded patterns.
+    for pattern in [
+        PowerOnRam::Fill(0xFF),
+        PowerOnRam::Fill(0xA5),
+        PowerOnRam::Seeded(1),
+        PowerOnRam::Seeded(0xDEAD_BEEF),
+    ] {
         let mut dev = Dev::with_ram(pattern);
         let boot = dev.wait_frame(HZ).expect("Identity after reset");
         let env = boot.msg.expect("decodable");
@@ -1554,11 +1560,11 @@ fn it_starts_right_whatever_ram_holds_at_power_on() {
         expect_identity(&env.body);
         // No reports were asked for: none come.
         dev.run(300_000);
-        assert!(dev.inbox.is_empty(), "{pattern:#x}: {:?}", dev.inbox);
+        assert!(dev.inbox.is_empty(), "{pattern}: {:?}", dev.inbox);
         assert_eq!(
             &counters(&mut dev)[..10],
             &[0; 10],
-            "{pattern:#x}: counters start at 0"
+            "{pattern}: counters start at 0"
         );
         // The clock starts at reset, and the step marker toggles from low.
         let Body::Pong { device_time_us, .. } = dev.request(1, Body::Ping { host_time_us: 0 })
@@ -1567,12 +1573,12 @@ fn it_starts_right_whatever_ram_holds_at_power_on() {
         };
         assert!(
             u64::from(device_time_us) <= dev.cycles(),
-            "{pattern:#x}: {device_time_us} us at {}",
+            "{pattern}: {device_time_us} us at {}",
             dev.cycles()
         );
         assert!(
             !dev.pin(PortName::B, 4),
-            "{pattern:#x}: marker low after reset"
+            "{pattern}: marker low after reset"
         );
         for high in [true, false, true] {
             assert!(matches!(
@@ -1582,13 +1588,13 @@ fn it_starts_right_whatever_ram_holds_at_power_on() {
             assert_eq!(
                 dev.pin(PortName::B, 4),
                 high,
-                "{pattern:#x}: the marker toggles"
+                "{pattern}: the marker toggles"
             );
         }
         let Body::Observation { encoders, .. } = dev.request(3, Body::Observe) else {
             panic!()
         };
-        assert_eq!(encoders.as_slice(), &[0, 0], "{pattern:#x}");
+        assert_eq!(encoders.as_slice(), &[0, 0], "{pattern}");
         // A servo's frame runs from a clean state.
         assert_eq!(
             dev.request(

@@ -100,10 +100,10 @@ impl Dev {
         Self::with_world(board, None, symbols)
     }
 
-    /// The bare board after power-on with every RAM byte set to `value` (undefined on a chip).
-    pub fn with_ram(value: u8) -> Self {
+    /// The bare board after power-on with RAM as `ram` (undefined on a chip).
+    pub fn with_ram(ram: tether_emulator::power_on_ram::PowerOnRam) -> Self {
         let (mut board, symbols) = load();
-        board.fill_ram(value);
+        board.fill_power_on_ram(ram);
         Self::with_world(board, None, symbols)
     }
 
