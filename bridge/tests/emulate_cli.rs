@@ -353,3 +353,37 @@ fn pic16f877_json_dump_agrees_with_gpsims_final_state() {
         assert_eq!(v["stack"].as_array().map(Vec::len), Some(0), "{name} returns from all its calls");
     }
 }
+
+/// `--ram-fill`: power-on RAM is undefined on a chip. The sdcc test programs set every variable they
+/// read, so they print the same from any RAM; and the fill is there for the first instruction.
+#[test]
+fn pic16f877_ram_fill_changes_ram_not_the_programs_output() {
+    let pic14 = Path::new(env!("CARGO_MANIFEST_DIR")).join("../firmware/pic14");
+    for (program, want) in [
+        ("hello/hello.hex", b"hello\n".to_vec()),
+        ("table1/table1.hex", std::fs::read(pic14.join("table1/table1.expected")).unwrap()),
+    ] {
+        let hex = pic14.join(program);
+        for fill in ["zero", "0xFF", "0xA5", "seed:1", "seed:0x2777"] {
+            let out = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "_done", "--ram-fill", fill]);
+            assert!(out.status.success(), "{program} {fill}: {}", String::from_utf8_lossy(&out.stderr));
+            assert_eq!(String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&want), "{program} with --ram-fill {fill}");
+        }
+    }
+    let hex = pic14.join("hello/hello.hex");
+    let ram = |fill: &str| {
+        let dump = tmp(&format!("ram-fill-{fill}.json"));
+        let args = ["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--max-cycles", "1", "--ram-fill", fill];
+        let out = tether(&[&args[..], &["--json", dump.to_str().unwrap(), "--dump-memory"]].concat());
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        json(&dump)["ram"].as_str().unwrap().to_owned()
+    };
+    assert!(ram("zero").chars().all(|c| c == '0'));
+    assert!(ram("0xA5").as_bytes().chunks(2).all(|b| b == b"a5"));
+    let (one, two) = (ram("seed:1"), ram("seed:2"));
+    assert_ne!(one, two);
+    assert_eq!(one, ram("seed:1"), "a seed gives the same RAM each run");
+    let bad = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--ram-fill", "0x1FF"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("want zero, a byte"));
+}

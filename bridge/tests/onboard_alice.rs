@@ -50,7 +50,7 @@ fn compact_q_on_the_pic_learns_safe_wandering_in_the_x_maze() {
     // A random policy earns -45..+15 a minute in the X-maze (emulator/src/world/alice/tests.rs). The
     // learner's minutes settle far above that. What is asserted holds for every world and learner seed
     // tried and across firmware builds, whose few-ms timing differences send a run down another path:
-    // (world, seed) 1/7, 1/8, 2/7, 3/11, 1/0x2777 gave minutes 10-19 of 135-149 a minute, first minutes
+    // (world, seed) 1/7, 1/8, 2/7, 3/11, 1/0x2777 gave minutes 10-19 of 135-151 a minute, first minutes
     // from -14 to 164 (compact-q learns to go straight within a minute here, so the curve need not rise
     // from its first minute), and greedy test phases from -275 to +270: the greedy policy often locks
     // into pushing a wall (forward in a state whose front sensor already reads "too close"; nothing is

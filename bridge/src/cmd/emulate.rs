@@ -6,6 +6,7 @@ use std::time::Instant;
 use tether_emulator::avr::{Atmega328p, RunStop};
 use tether_emulator::EmuError;
 use tether_emulator::image::{AddressSpace, Image, MemoryLimits};
+use tether_emulator::power_on_ram::PowerOnRam;
 
 mod dump;
 mod pic;
@@ -95,6 +96,12 @@ pub struct Cmd {
     /// is for measuring what the skip saves.
     #[arg(long)]
     no_loop_skipping: bool,
+    /// Data RAM at power-on and after each reset of --pty: zero (the default, as gpsim and simavr give
+    /// it), a byte (0xA5, 255) or seed:N (bytes of a pattern seeded with N). RAM is undefined on a
+    /// chip, and sdcc's pic14 start-up clears none of it: firmware that works from zero but not from
+    /// 0xFF or seed:1 reads a variable its init code never set.
+    #[arg(long, value_name = "PATTERN", default_value_t = PowerOnRam::Zero)]
+    ram_fill: PowerOnRam,
 }
 
 /// Cycles run between two looks at the UART streams: 1 ms of a 16 MHz chip, little overhead and a
@@ -116,6 +123,7 @@ impl Cmd {
         let mut board = Atmega328p::with_clock(self.clock());
         board.set_loop_skipping(!self.no_loop_skipping);
         board.load_flash(&image.flash).context("loading flash")?;
+        board.fill_power_on_ram(self.ram_fill);
         if let Some(eeprom) = &image.eeprom {
             board.load_eeprom(eeprom).context("loading the image's .eeprom section")?;
         }
@@ -170,7 +178,11 @@ impl Cmd {
     }
 
     fn pty_options(&self) -> pty::Options {
-        pty::Options { speed: if self.realtime { 1.0 } else { self.speed }, reset_on_open: !self.no_reset_on_open }
+        pty::Options {
+            speed: if self.realtime { 1.0 } else { self.speed },
+            reset_on_open: !self.no_reset_on_open,
+            ram_fill: self.ram_fill,
+        }
     }
 
     fn clock(&self) -> u64 {

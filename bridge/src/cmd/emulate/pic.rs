@@ -68,6 +68,8 @@ pub(super) fn run(cmd: &Cmd) -> Result<()> {
     if let Some(config) = image.config {
         board.set_config(config);
     }
+    // After set_config, whose reset clears RAM.
+    board.fill_power_on_ram(cmd.ram_fill);
     if let Some(eeprom) = &image.eeprom {
         board.load_eeprom(eeprom).context("loading the image's EEPROM contents")?;
     }

@@ -48,6 +48,8 @@ pub(super) struct Options {
     pub speed: f64,
     /// Hold the board in reset until a client opens the pty, and reset it on each reopen.
     pub reset_on_open: bool,
+    /// What data RAM holds after each of those resets.
+    pub ram_fill: tether_emulator::power_on_ram::PowerOnRam,
 }
 
 /// Where the board is with respect to the pty's client (with `reset_on_open`).
@@ -70,7 +72,7 @@ pub(super) fn run<B: Board>(
     mut world: Option<&mut super::wired::Wired>,
     mut step: impl FnMut(&mut B) -> Result<Option<End>, EmuError>,
 ) -> Result<End> {
-    let Options { speed, reset_on_open } = *opts;
+    let Options { speed, reset_on_open, ram_fill } = *opts;
     let clock = board.cycle_hz();
     let mut out = Vec::new();
     let pair = nix::pty::openpty(None, None).context("creating a pseudo-terminal")?;
@@ -99,6 +101,7 @@ pub(super) fn run<B: Board>(
                 (Link::Booting(at), true) if Instant::now() >= at => {
                     // The DTR pulse: a power-on reset, so the firmware boots for this client.
                     board.reset();
+                    board.fill_power_on_ram(ram_fill);
                     if let Some(w) = world.as_deref_mut() {
                         w.reattach(board)?;
                     }
