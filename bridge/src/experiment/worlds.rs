@@ -3,6 +3,7 @@
 use super::registry::{WorldEntry, WorldSpec};
 use serde::{Deserialize, Serialize};
 use tether_emulator::world::alice::{AliceEnv, MazeKind, compact_q_state};
+use tether_emulator::world::cartpole::CartPole;
 use tether_emulator::world::copy_task::CopyTask;
 use tether_emulator::world::crawler::{Conditions, CrawlerEnv};
 use tether_emulator::world::epuck::{EPuckEnv, Speed};
@@ -20,6 +21,7 @@ pub static WORLDS: &[WorldEntry] = &[
     WorldEntry::of::<AliceSpec>(),
     WorldEntry::of::<CrawlerSpec>(),
     WorldEntry::of::<EPuckSpec>(),
+    WorldEntry::of::<CartPoleSpec>(),
 ];
 
 /// `frozen-lake`: Gymnasium's FrozenLake-v1 on the 4x4 map, 100-step limit.
@@ -42,6 +44,20 @@ impl WorldSpec for FrozenLakeSpec {
         "Gymnasium FrozenLake-v1 4x4 (16 states, 4 actions); slippery = true | false";
     fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
         Ok(Box::new(FrozenLake::new(self.slippery, seed)))
+    }
+}
+
+/// `cartpole`: Gymnasium's CartPole-v1 (4 sensor readings, 2 actions, 500-step limit); no parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CartPoleSpec {}
+
+impl WorldSpec for CartPoleSpec {
+    const NAME: &'static str = "cartpole";
+    const ABOUT: &'static str =
+        "Gymnasium CartPole-v1 (4 sensor readings: x, x_dot, theta, theta_dot; 2 actions; 500-step limit)";
+    fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
+        Ok(Box::new(CartPole::new(seed)))
     }
 }
 

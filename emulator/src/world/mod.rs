@@ -13,6 +13,7 @@
 //! deterministic for its seed.
 
 pub mod alice;
+pub mod cartpole;
 pub mod copy_task;
 pub mod crawler;
 pub mod env;
