@@ -46,10 +46,10 @@ impl Cmd {
             exp.body.seed = seed;
         }
         let (mut env, mut learner) = direct::build(&exp, EVAL_STREAM)?;
-        learner.load(&ck.learner)?;
+        learner.load(&self.dir, &ck.learner)?;
         let episodes = self.episodes.unwrap_or(exp.body.eval.episodes);
         let greedy = !self.explore;
-        let figures = eval::evaluate(env.as_mut(), learner.as_mut(), episodes, greedy, None)?;
+        let figures = eval::evaluate(env.as_mut(), &mut learner, episodes, greedy, None)?;
         if self.json {
             println!("{}", serde_json::to_string_pretty(&figures)?);
         } else {

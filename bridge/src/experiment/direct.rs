@@ -6,12 +6,13 @@ use super::checkpoint::Checkpoint;
 use super::config::{Experiment, StepLog};
 use super::curve::{Curve, EpisodeRecord};
 use super::error::ExperimentError;
-use super::eval::{EPISODE_STEP_CAP, discrete, evaluate};
+use super::agent::{Agent, Input, Label};
+use super::eval::{EPISODE_STEP_CAP, evaluate};
 use super::monitor::{Monitor, Progress};
 use super::rundir::{self, CsvLog, write_atomic};
 use super::summary::{Summary, TrainFigures};
 use super::{load, plot, registry};
-use crate::learn::{Learner, Rng, Transition};
+use crate::learn::Rng;
 use std::path::{Path, PathBuf};
 use tether_emulator::world::Env;
 
@@ -28,7 +29,7 @@ pub fn derived_seed(seed: u64, stream: u64) -> u64 {
 }
 
 /// A world and the learner that lives in it.
-pub type Pair = (Box<dyn Env>, Box<dyn Learner>);
+pub type Pair = (Box<dyn Env>, Agent);
 
 /// The world and learner of an experiment, built for its seed.
 pub fn build(exp: &Experiment, world_stream: u64) -> Result<Pair, ExperimentError> {
@@ -37,23 +38,25 @@ pub fn build(exp: &Experiment, world_stream: u64) -> Result<Pair, ExperimentErro
         registry::world(&exp.world.name).ok_or_else(|| unknown("world", &exp.world.name))?;
     let learner = registry::learner(&exp.learner.name)
         .ok_or_else(|| unknown("learner", &exp.learner.name))?;
-    let env = world.build(&exp.world.params, derived_seed(seed, world_stream))?;
-    let states = env
-        .state_count()
-        .ok_or_else(|| ExperimentError::Unsupported {
-            kind: "direct",
-            reason: format!(
-                "world {} gives sensor readings; a tabular learner needs discrete states",
-                env.name()
-            ),
-        })?;
-    let learner = learner.build(
+    let world_seed = derived_seed(seed, world_stream);
+    let env = world.build(&exp.world.params, world_seed)?;
+    // The width of a world's sensor readings shows in an observation: a twin of the world (same seed)
+    // is reset for it, so the run's own world is left untouched.
+    let input = match env.state_count() {
+        Some(states) => Input::States(states),
+        None => {
+            let mut twin = world.build(&exp.world.params, world_seed)?;
+            let first = twin.reset();
+            Input::of(twin.as_ref(), &first)
+        }
+    };
+    let agent = learner.build(
         &exp.learner.params,
-        states,
+        input,
         env.action_count(),
         derived_seed(seed, LEARNER_STREAM),
     )?;
-    Ok((env, learner))
+    Ok((env, agent))
 }
 
 fn unknown(what: &'static str, name: &str) -> ExperimentError {
@@ -77,7 +80,7 @@ struct Files {
 pub struct DirectRun {
     exp: Experiment,
     env: Box<dyn Env>,
-    learner: Box<dyn Learner>,
+    learner: Agent,
     steps: u64,
     episodes: u64,
     complete: bool,
@@ -121,7 +124,7 @@ impl DirectRun {
         let exp = load::load_file(&dir.join(rundir::CONFIG))?;
         let ck = Checkpoint::read(dir)?;
         let mut run = Self::in_memory(&exp)?;
-        run.learner.load(&ck.learner)?;
+        run.learner.load(dir, &ck.learner)?;
         match &ck.world {
             Some(saved) => run.env.load(saved)?,
             None if ck.episodes > 0 => {
@@ -162,8 +165,8 @@ impl DirectRun {
     }
 
     /// The learner.
-    pub fn learner(&self) -> &dyn Learner {
-        self.learner.as_ref()
+    pub fn learner(&self) -> &Agent {
+        &self.learner
     }
 
     fn budget_reached(&self) -> bool {
@@ -207,24 +210,15 @@ impl DirectRun {
         let step_budget = self.exp.body.budget.steps;
         let log_all = self.exp.body.log.steps == StepLog::All;
         let episode = self.episodes + 1;
-        let first = self.env.reset();
-        let mut state = discrete(self.env.as_ref(), &first)?;
+        let mut obs = self.env.reset();
         let (mut length, mut ret) = (0u64, 0.0);
         loop {
             if step_budget.is_some_and(|n| self.steps >= n) {
                 return Ok(false);
             }
-            let action = self.learner.select(state)?;
+            let action = self.learner.select(&obs)?;
             let step = self.env.step(action)?;
-            let next = discrete(self.env.as_ref(), &step.observation)?;
-            let t = Transition {
-                state,
-                action,
-                reward: step.reward,
-                next_state: next,
-                terminal: step.terminated,
-            };
-            self.learner.learn(&t)?;
+            self.learner.learn(&obs, action, step.reward, &step.observation, step.terminated)?;
             self.steps += 1;
             length += 1;
             ret += step.reward;
@@ -232,14 +226,16 @@ impl DirectRun {
             let done = step.terminated || step.truncated || cut;
             if let Some(f) = self.files.as_mut().filter(|_| log_all || done) {
                 f.steps.line(format_args!(
-                    "{},{episode},{length},{state},{action},{},{next},{},{}",
+                    "{},{episode},{length},{},{action},{},{},{},{}",
                     self.steps,
+                    Label(&obs),
                     step.reward,
+                    Label(&step.observation),
                     u8::from(step.terminated),
                     u8::from(step.truncated || cut)
                 ))?;
             }
-            state = next;
+            obs = step.observation;
             if done {
                 self.learner.end_episode()?;
                 self.episodes = episode;
@@ -283,7 +279,7 @@ impl DirectRun {
             episodes: self.episodes,
             steps: self.steps,
             complete: self.complete,
-            learner: self.learner.save()?,
+            learner: self.learner.save(&f.dir)?,
             world: self.env.save(),
             steps_csv: f.steps.flush()?,
             curve_csv: f.curve.flush()?,
@@ -337,7 +333,7 @@ impl DirectRun {
             };
             let figures = evaluate(
                 env.as_mut(),
-                self.learner.as_mut(),
+                &mut self.learner,
                 eval.episodes,
                 eval.greedy,
                 log.as_mut(),

@@ -3,52 +3,42 @@
 use super::error::ExperimentError;
 use super::rundir::CsvLog;
 use super::summary::EvalFigures;
-use crate::learn::Learner;
-use tether_emulator::world::{Env, Observation};
+use super::agent::Agent;
+use tether_emulator::world::Env;
 
 /// Steps after which an episode is cut as if by a time limit, for worlds that have none: a greedy
 /// policy that walks into a corner must not run forever.
 pub const EPISODE_STEP_CAP: u64 = 1_000_000;
 
-/// The discrete state of an observation; worlds with sensor readings need a task to discretise them.
-pub fn discrete(env: &dyn Env, obs: &Observation) -> Result<usize, ExperimentError> {
-    obs.discrete().ok_or_else(|| ExperimentError::Unsupported {
-        kind: "direct",
-        reason: format!(
-            "world {} gives sensor readings; a tabular learner needs discrete states",
-            env.name()
-        ),
-    })
-}
-
 /// Run `episodes` episodes of the learned policy (`greedy`: without exploring; else the learning
 /// policy, still without learning), logging each to `log`.
 pub fn evaluate(
     env: &mut dyn Env,
-    learner: &mut dyn Learner,
+    learner: &mut Agent,
     episodes: u64,
     greedy: bool,
     mut log: Option<&mut CsvLog>,
 ) -> Result<EvalFigures, ExperimentError> {
     let mut stats = Stats::default();
     for episode in 1..=episodes {
-        let first = env.reset();
-        let mut state = discrete(env, &first)?;
+        let mut obs = env.reset();
         let (mut length, mut ret) = (0u64, 0.0);
         let success = loop {
             let action = if greedy {
-                learner.exploit(state)?
+                learner.exploit(&obs)?
             } else {
-                learner.select(state)?
+                learner.select(&obs)?
             };
             let step = env.step(action)?;
             // No learning here, but learners whose state is a history (PAS) follow the step.
-            learner.advance(state, action)?;
+            learner.advance(&obs, action)?;
             length += 1;
             ret += step.reward;
-            state = discrete(env, &step.observation)?;
-            if step.terminated || step.truncated || length >= EPISODE_STEP_CAP {
-                break step.terminated && step.reward > 0.0;
+            let end = step.terminated || step.truncated || length >= EPISODE_STEP_CAP;
+            let success = step.terminated && step.reward > 0.0;
+            obs = step.observation;
+            if end {
+                break success;
             }
         };
         learner.end_episode()?;

@@ -3,6 +3,9 @@
 use super::registry::{LearnerEntry, LearnerSpec};
 use crate::learn::compact_q::{CompactQ, CompactQConfig};
 use crate::learn::crawler::{CrawlerConfig, CrawlerLearner};
+use crate::learn::ddqn::{Ddqn, DdqnConfig};
+use super::agent::{Agent, Input};
+use super::error::ExperimentError;
 use crate::learn::dyna_q::{DynaQ, DynaQConfig};
 use crate::learn::episodic_q::{EpisodicQ, EpisodicQConfig};
 use crate::learn::pas::{PasConfig, PasLearner};
@@ -19,7 +22,21 @@ pub static LEARNERS: &[LearnerEntry] = &[
     LearnerEntry::of::<DynaQConfig>(),
     LearnerEntry::of::<CrawlerConfig>(),
     LearnerEntry::of::<EpisodicQConfig>(),
+    LearnerEntry::of::<DdqnConfig>(),
 ];
+
+impl LearnerSpec for DdqnConfig {
+    const NAME: &'static str = "ddqn";
+    const ABOUT: &'static str = "Dueling Double DQN (candle) on sensor readings (one-hot states): hidden, lr, gamma, batch, buffer, \
+         learning_starts, train_freq, target (hard period | soft tau), huber_delta, max_grad_norm, epsilon, save_replay, device";
+    fn build_agent(&self, input: Input, actions: usize, seed: u64) -> Result<Agent, ExperimentError> {
+        let (width, one_hot) = match input {
+            Input::States(n) => (n, Some(n)),
+            Input::Features(n) => (n, None),
+        };
+        Ok(Agent::Features { learner: Box::new(Ddqn::new(width, actions, self.clone(), seed)?), one_hot })
+    }
+}
 
 impl LearnerSpec for EpisodicQConfig {
     const NAME: &'static str = "episodic-q";

@@ -301,18 +301,10 @@ fn trial_build(src: &Source<'_>, exp: &Experiment) -> Result<(), ExperimentError
             ),
             other => other,
         })?;
-    let Some(states) = env.state_count() else {
-        return Err(src.error(
-            src.find("world", "name"),
-            Some("world.name".into()),
-            format!(
-                "world `{}` gives sensor readings, not discrete states",
-                exp.world.name
-            ),
-            "a direct run needs a discrete world (or a task that discretises it)",
-        ));
-    };
-    match learner_entry.build(&exp.learner.params, states, env.action_count(), TRIAL_SEED) {
+    let mut probe = world_entry.build(&exp.world.params, TRIAL_SEED)?;
+    let first = probe.reset();
+    let input = super::agent::Input::of(probe.as_ref(), &first);
+    match learner_entry.build(&exp.learner.params, input, env.action_count(), TRIAL_SEED) {
         Ok(_) => Ok(()),
         Err(ExperimentError::Learn(LearnError::BadParameter { name, value, why })) => Err(src
             .error(
@@ -321,6 +313,12 @@ fn trial_build(src: &Source<'_>, exp: &Experiment) -> Result<(), ExperimentError
                 format!("{name} = {value} is invalid: {why}"),
                 "change the value",
             )),
+        Err(e @ ExperimentError::Unsupported { .. }) => Err(src.error(
+            src.find("world", "name"),
+            Some("world.name".into()),
+            e.to_string(),
+            "a tabular learner needs a discrete world (or a task that discretises it); ddqn takes sensor readings",
+        )),
         Err(e) => Err(e),
     }
 }

@@ -11,6 +11,7 @@
 //! The entry parses the parameters with the file's spans intact, so a wrong key or value is reported at
 //! its line, and writes them back with every default filled in for the run's `config.toml`.
 
+use super::agent::{Agent, Input};
 use super::error::ExperimentError;
 use crate::learn::{LearnError, Learner};
 use serde::Serialize;
@@ -34,13 +35,37 @@ pub trait LearnerSpec: Serialize + DeserializeOwned {
     const NAME: &'static str;
     /// One line for `tether train --list`.
     const ABOUT: &'static str;
-    /// The learner for a world of `states` x `actions`, its randomness seeded by `seed`.
+    /// The tabular learner for a world of `states` x `actions`, its randomness seeded by `seed`. Learners
+    /// over feature vectors leave it out and give [`LearnerSpec::build_agent`] instead.
     fn build(
         &self,
         states: usize,
         actions: usize,
         seed: u64,
-    ) -> Result<Box<dyn Learner>, LearnError>;
+    ) -> Result<Box<dyn Learner>, LearnError> {
+        let _ = (states, actions, seed);
+        Err(LearnError::BadParameter {
+            name: "name",
+            value: 0.0,
+            why: "this learner takes feature vectors, not discrete states",
+        })
+    }
+
+    /// The learner for a world whose observations are `input`, with `actions` actions. By default a
+    /// tabular learner ([`LearnerSpec::build`]), which a world of sensor readings cannot feed.
+    fn build_agent(&self, input: Input, actions: usize, seed: u64) -> Result<Agent, ExperimentError> {
+        match input {
+            Input::States(states) => Ok(Agent::Tabular(self.build(states, actions, seed)?)),
+            Input::Features(_) => Err(ExperimentError::Unsupported {
+                kind: "direct",
+                reason: format!(
+                    "learner {} is tabular and the world gives sensor readings: use a network learner \
+                     (ddqn) or a world that discretises them",
+                    Self::NAME
+                ),
+            }),
+        }
+    }
 }
 
 /// Parse the table (spans intact) into the spec, and write it back with the defaults filled in.
@@ -48,9 +73,8 @@ type Resolve = fn(ValueDeserializer<'_>) -> Result<toml::Table, toml::de::Error>
 
 /// Build a world from resolved parameters and a seed.
 type BuildWorld = fn(&toml::Table, u64) -> Result<Box<dyn Env>, ExperimentError>;
-/// Build a learner from resolved parameters, the world's shape and a seed.
-type BuildLearner =
-    fn(&toml::Table, usize, usize, u64) -> Result<Box<dyn Learner>, ExperimentError>;
+/// Build a learner from resolved parameters, the world's input and actions, and a seed.
+type BuildLearner = fn(&toml::Table, Input, usize, u64) -> Result<Agent, ExperimentError>;
 
 /// A registered world.
 #[derive(Debug, Clone, Copy)]
@@ -105,11 +129,11 @@ fn build_world<S: WorldSpec>(
 
 fn build_learner<S: LearnerSpec>(
     params: &toml::Table,
-    states: usize,
+    input: Input,
     actions: usize,
     seed: u64,
-) -> Result<Box<dyn Learner>, ExperimentError> {
-    Ok(typed::<S>("learner", S::NAME, params)?.build(states, actions, seed)?)
+) -> Result<Agent, ExperimentError> {
+    typed::<S>("learner", S::NAME, params)?.build_agent(input, actions, seed)
 }
 
 impl WorldEntry {
@@ -150,15 +174,15 @@ impl LearnerEntry {
         (self.resolve)(table)
     }
 
-    /// Build the learner from resolved parameters for a `states` x `actions` world.
+    /// Build the learner from resolved parameters for a world of `input` and `actions`.
     pub fn build(
         &self,
         params: &toml::Table,
-        states: usize,
+        input: Input,
         actions: usize,
         seed: u64,
-    ) -> Result<Box<dyn Learner>, ExperimentError> {
-        (self.build)(params, states, actions, seed)
+    ) -> Result<Agent, ExperimentError> {
+        (self.build)(params, input, actions, seed)
     }
 }
 

@@ -2,19 +2,23 @@
 //! save / load), many algorithms behind it, each taking its parameters from the experiment file.
 //!
 //! Tabular learners see discrete states (`0..states`); turning a robot's observation into a state is
-//! the task's job, not the learner's. Every learner owns its own seeded [`Rng`], and its saved state
+//! the task's job, not the learner's. Network learners ([`FeatureLearner`], [`ddqn`]) see vectors of
+//! sensor readings instead. Every learner owns its own seeded [`Rng`], and its saved state
 //! includes that generator, so a run resumed from a checkpoint continues exactly as an unbroken one.
 
 pub mod compact_q;
 pub mod crawler;
+pub mod ddqn;
 pub mod dyna_q;
 pub mod episodic_q;
+pub mod features;
 pub mod pas;
 pub mod q;
 pub mod qlite;
 pub mod schedule;
 pub mod table;
 
+pub use features::{FeatureLearner, FeatureTransition};
 pub use schedule::Schedule;
 pub use table::QTable;
 pub use tether_emulator::rng::Rng;
@@ -100,6 +104,22 @@ pub enum LearnError {
         value: f64,
         /// The valid range and why.
         why: &'static str,
+    },
+    /// An input vector of the wrong width, or with a number that is not finite.
+    #[error("input of width {width} (or with a non-finite value): the learner takes {expected} finite numbers")]
+    BadInput {
+        /// Width given.
+        width: usize,
+        /// Width the learner was built for.
+        expected: usize,
+    },
+    /// The numerical backend (candle) or the files of a network learner failed.
+    #[error("{learner}: {reason}")]
+    Backend {
+        /// This learner's name.
+        learner: &'static str,
+        /// What failed, and where.
+        reason: String,
     },
     /// A saved learner that does not fit this one (another algorithm, another shape, a damaged file).
     #[error("cannot load the saved {learner}: {reason}")]
