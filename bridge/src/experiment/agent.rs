@@ -73,7 +73,10 @@ impl Agent {
         obs.discrete().ok_or_else(not_discrete)
     }
 
-    fn features<'a>(one_hot: Option<usize>, obs: &'a Observation) -> Result<Cow<'a, [f64]>, ExperimentError> {
+    fn features<'a>(
+        one_hot: Option<usize>,
+        obs: &'a Observation,
+    ) -> Result<Cow<'a, [f64]>, ExperimentError> {
         match (obs, one_hot) {
             (Observation::Sensors(v), _) => Ok(Cow::Borrowed(v)),
             (Observation::Discrete(s), Some(n)) if *s < n => {
@@ -81,10 +84,12 @@ impl Agent {
                 v[*s] = 1.0;
                 Ok(Cow::Owned(v))
             }
-            (Observation::Discrete(s), _) => Err(ExperimentError::Learn(crate::learn::LearnError::BadState {
-                state: *s,
-                states: one_hot.unwrap_or(0),
-            })),
+            (Observation::Discrete(s), _) => {
+                Err(ExperimentError::Learn(crate::learn::LearnError::BadState {
+                    state: *s,
+                    states: one_hot.unwrap_or(0),
+                }))
+            }
         }
     }
 
@@ -92,7 +97,9 @@ impl Agent {
     pub fn select(&mut self, obs: &Observation) -> Result<usize, ExperimentError> {
         Ok(match self {
             Agent::Tabular(l) => l.select(Self::state(obs)?)?,
-            Agent::Features { learner, one_hot } => learner.select(&Self::features(*one_hot, obs)?)?,
+            Agent::Features { learner, one_hot } => {
+                learner.select(&Self::features(*one_hot, obs)?)?
+            }
         })
     }
 
@@ -100,7 +107,9 @@ impl Agent {
     pub fn exploit(&mut self, obs: &Observation) -> Result<usize, ExperimentError> {
         Ok(match self {
             Agent::Tabular(l) => l.exploit(Self::state(obs)?)?,
-            Agent::Features { learner, one_hot } => learner.greedy(&Self::features(*one_hot, obs)?)?,
+            Agent::Features { learner, one_hot } => {
+                learner.greedy(&Self::features(*one_hot, obs)?)?
+            }
         })
     }
 
@@ -115,12 +124,27 @@ impl Agent {
     ) -> Result<(), ExperimentError> {
         match self {
             Agent::Tabular(l) => {
-                let t = Transition { state: Self::state(obs)?, action, reward, next_state: Self::state(next)?, terminal };
+                let t = Transition {
+                    state: Self::state(obs)?,
+                    action,
+                    reward,
+                    next_state: Self::state(next)?,
+                    terminal,
+                };
                 l.learn(&t)?;
             }
             Agent::Features { learner, one_hot } => {
-                let (o, n) = (Self::features(*one_hot, obs)?, Self::features(*one_hot, next)?);
-                let t = FeatureTransition { observation: &o, action, reward, next_observation: &n, terminal };
+                let (o, n) = (
+                    Self::features(*one_hot, obs)?,
+                    Self::features(*one_hot, next)?,
+                );
+                let t = FeatureTransition {
+                    observation: &o,
+                    action,
+                    reward,
+                    next_observation: &n,
+                    terminal,
+                };
                 learner.learn(&t)?;
             }
         }

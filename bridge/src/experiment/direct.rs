@@ -50,7 +50,7 @@ pub fn build(exp: &Experiment, world_stream: u64) -> Result<Pair, ExperimentErro
             Input::of(twin.as_ref(), &first)
         }
     };
-    let agent = learner.build(
+    let agent = learner.build_agent(
         &exp.learner.params,
         input,
         env.action_count(),

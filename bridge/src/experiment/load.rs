@@ -304,7 +304,7 @@ fn trial_build(src: &Source<'_>, exp: &Experiment) -> Result<(), ExperimentError
     let mut probe = world_entry.build(&exp.world.params, TRIAL_SEED)?;
     let first = probe.reset();
     let input = super::agent::Input::of(probe.as_ref(), &first);
-    match learner_entry.build(&exp.learner.params, input, env.action_count(), TRIAL_SEED) {
+    match learner_entry.build_agent(&exp.learner.params, input, env.action_count(), TRIAL_SEED) {
         Ok(_) => Ok(()),
         Err(ExperimentError::Learn(LearnError::BadParameter { name, value, why })) => Err(src
             .error(

@@ -175,7 +175,7 @@ impl LearnerEntry {
     }
 
     /// Build the learner from resolved parameters for a world of `input` and `actions`.
-    pub fn build(
+    pub fn build_agent(
         &self,
         params: &toml::Table,
         input: Input,
@@ -183,6 +183,24 @@ impl LearnerEntry {
         seed: u64,
     ) -> Result<Agent, ExperimentError> {
         (self.build)(params, input, actions, seed)
+    }
+
+    /// Build a tabular learner from resolved parameters for a `states` x `actions` world (a learner
+    /// over feature vectors is refused: use [`LearnerEntry::build_agent`]).
+    pub fn build(
+        &self,
+        params: &toml::Table,
+        states: usize,
+        actions: usize,
+        seed: u64,
+    ) -> Result<Box<dyn Learner>, ExperimentError> {
+        match self.build_agent(params, Input::States(states), actions, seed)? {
+            Agent::Tabular(learner) => Ok(learner),
+            Agent::Features { .. } => Err(ExperimentError::Unsupported {
+                kind: "direct",
+                reason: format!("learner {} takes feature vectors, not a table of states", self.name),
+            }),
+        }
     }
 }
 

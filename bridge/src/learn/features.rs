@@ -50,10 +50,16 @@ pub trait FeatureLearner: Send + std::fmt::Debug {
 /// Check that an input vector has the width a learner was built for and holds only finite numbers.
 pub fn check_input(shape: (usize, usize), observation: &[f64]) -> Result<(), LearnError> {
     if observation.len() != shape.0 {
-        return Err(LearnError::BadInput { width: observation.len(), expected: shape.0 });
+        return Err(LearnError::BadInput {
+            width: observation.len(),
+            expected: shape.0,
+        });
     }
     if observation.iter().any(|v| !v.is_finite()) {
-        return Err(LearnError::BadInput { width: observation.len(), expected: shape.0 });
+        return Err(LearnError::BadInput {
+            width: observation.len(),
+            expected: shape.0,
+        });
     }
     Ok(())
 }

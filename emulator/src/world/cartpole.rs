@@ -109,7 +109,9 @@ impl CartPole {
 
     fn out_of_bounds(&self) -> bool {
         let [x, _, theta, _] = self.state;
-        x < -X_THRESHOLD || x > X_THRESHOLD || theta < -THETA_THRESHOLD || theta > THETA_THRESHOLD
+        // Strict comparisons, as gymnasium's: exactly at a bound is still in.
+        !(-X_THRESHOLD..=X_THRESHOLD).contains(&x)
+            || !(-THETA_THRESHOLD..=THETA_THRESHOLD).contains(&theta)
     }
 }
 

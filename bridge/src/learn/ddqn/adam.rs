@@ -4,7 +4,7 @@
 //! can be saved and a resumed run continues exactly (candle-nn's `AdamW` keeps them private, and its
 //! `ParamsAdamW` defaults to decoupled weight decay 0.01).
 
-use super::tensors::{Named, be, bad_save};
+use super::tensors::{Named, bad_save, be};
 use crate::learn::LearnError;
 use candle_core::backprop::GradStore;
 use candle_core::{Tensor, Var};
@@ -30,12 +30,30 @@ pub struct Adam {
 
 impl Adam {
     /// Zero moments for `params`.
-    pub fn new(params: &[&Var], lr: f64, eps: f64, weight_decay: f64, max_grad_norm: f64) -> Result<Self, LearnError> {
+    pub fn new(
+        params: &[&Var],
+        lr: f64,
+        eps: f64,
+        weight_decay: f64,
+        max_grad_norm: f64,
+    ) -> Result<Self, LearnError> {
         let moments = params
             .iter()
-            .map(|p| Ok((Var::zeros(p.shape(), p.dtype(), p.device()).map_err(be)?, Var::zeros(p.shape(), p.dtype(), p.device()).map_err(be)?)))
+            .map(|p| {
+                Ok((
+                    Var::zeros(p.shape(), p.dtype(), p.device()).map_err(be)?,
+                    Var::zeros(p.shape(), p.dtype(), p.device()).map_err(be)?,
+                ))
+            })
             .collect::<Result<_, LearnError>>()?;
-        Ok(Self { lr, eps, weight_decay, max_grad_norm, moments, t: 0 })
+        Ok(Self {
+            lr,
+            eps,
+            weight_decay,
+            max_grad_norm,
+            moments,
+            t: 0,
+        })
     }
 
     /// One step on `params` (the same, in the same order, as at [`Adam::new`]) from `grads`; returns the
@@ -44,7 +62,14 @@ impl Adam {
         let gs: Vec<Option<&Tensor>> = params.iter().map(|p| grads.get(p.as_tensor())).collect();
         let mut sq = 0.0;
         for g in gs.iter().flatten() {
-            sq += f64::from(g.sqr().map_err(be)?.sum_all().map_err(be)?.to_scalar::<f32>().map_err(be)?);
+            sq += f64::from(
+                g.sqr()
+                    .map_err(be)?
+                    .sum_all()
+                    .map_err(be)?
+                    .to_scalar::<f32>()
+                    .map_err(be)?,
+            );
         }
         let norm = sq.sqrt();
         let clip = if self.max_grad_norm > 0.0 && norm > self.max_grad_norm {
@@ -58,17 +83,33 @@ impl Adam {
         let c2 = 1.0 - BETA2.powi(t);
         for ((p, g), (m, v)) in params.iter().zip(gs).zip(&self.moments) {
             let Some(g) = g else { continue };
-            let mut g = if clip < 1.0 { g.affine(clip, 0.0).map_err(be)? } else { g.clone() };
+            let mut g = if clip < 1.0 {
+                g.affine(clip, 0.0).map_err(be)?
+            } else {
+                g.clone()
+            };
             if self.weight_decay > 0.0 {
                 g = (g + p.as_tensor().affine(self.weight_decay, 0.0).map_err(be)?).map_err(be)?;
             }
-            let m_next = (m.as_tensor().affine(BETA1, 0.0).map_err(be)? + g.affine(1.0 - BETA1, 0.0).map_err(be)?).map_err(be)?;
-            let v_next =
-                (v.as_tensor().affine(BETA2, 0.0).map_err(be)? + g.sqr().map_err(be)?.affine(1.0 - BETA2, 0.0).map_err(be)?)
-                    .map_err(be)?;
+            let m_next = (m.as_tensor().affine(BETA1, 0.0).map_err(be)?
+                + g.affine(1.0 - BETA1, 0.0).map_err(be)?)
+            .map_err(be)?;
+            let v_next = (v.as_tensor().affine(BETA2, 0.0).map_err(be)?
+                + g.sqr().map_err(be)?.affine(1.0 - BETA2, 0.0).map_err(be)?)
+            .map_err(be)?;
             // p -= lr * (m / c1) / (sqrt(v / c2) + eps), in PyTorch's order of operations.
-            let denom = v_next.affine(1.0 / c2, 0.0).map_err(be)?.sqrt().map_err(be)?.affine(1.0, self.eps).map_err(be)?;
-            let delta = m_next.affine(self.lr / c1, 0.0).map_err(be)?.div(&denom).map_err(be)?;
+            let denom = v_next
+                .affine(1.0 / c2, 0.0)
+                .map_err(be)?
+                .sqrt()
+                .map_err(be)?
+                .affine(1.0, self.eps)
+                .map_err(be)?;
+            let delta = m_next
+                .affine(self.lr / c1, 0.0)
+                .map_err(be)?
+                .div(&denom)
+                .map_err(be)?;
             let next = p.as_tensor().sub(&delta).map_err(be)?;
             p.set(&next).map_err(be)?;
             m.set(&m_next).map_err(be)?;
@@ -91,9 +132,13 @@ impl Adam {
     pub fn load_named(&mut self, tensors: &Named) -> Result<(), LearnError> {
         for (i, (m, v)) in self.moments.iter().enumerate() {
             for (key, var) in [(format!("m.{i}"), m), (format!("v.{i}"), v)] {
-                let saved = tensors.get(&key).ok_or_else(|| bad_save(format!("no optimiser tensor {key}")))?;
+                let saved = tensors
+                    .get(&key)
+                    .ok_or_else(|| bad_save(format!("no optimiser tensor {key}")))?;
                 if saved.dims() != var.dims() || saved.dtype() != var.dtype() {
-                    return Err(bad_save(format!("optimiser tensor {key} has another shape")));
+                    return Err(bad_save(format!(
+                        "optimiser tensor {key} has another shape"
+                    )));
                 }
                 var.set(saved).map_err(be)?;
             }
@@ -134,9 +179,19 @@ mod tests {
         let dev = Device::Cpu;
         let x = Var::new(&[1.0f32, -4.0], &dev).unwrap();
         let mut adam = Adam::new(&[&x], 0.01, 1e-8, 0.0, 0.0).unwrap();
-        let grads = x.as_tensor().sqr().unwrap().sum_all().unwrap().backward().unwrap();
+        let grads = x
+            .as_tensor()
+            .sqr()
+            .unwrap()
+            .sum_all()
+            .unwrap()
+            .backward()
+            .unwrap();
         adam.step(&[&x], &grads).unwrap();
         let v = x.as_tensor().to_vec1::<f32>().unwrap();
-        assert!((v[0] - 0.99).abs() < 1e-6 && (v[1] + 3.99).abs() < 1e-6, "{v:?}");
+        assert!(
+            (v[0] - 0.99).abs() < 1e-6 && (v[1] + 3.99).abs() < 1e-6,
+            "{v:?}"
+        );
     }
 }

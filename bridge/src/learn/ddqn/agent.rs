@@ -48,22 +48,51 @@ fn device(name: &str) -> Result<Device, LearnError> {
 
 impl Ddqn {
     /// A learner for inputs of `inputs` numbers and `actions` actions, seeded by `seed`.
-    pub fn new(inputs: usize, actions: usize, config: DdqnConfig, seed: u64) -> Result<Self, LearnError> {
+    pub fn new(
+        inputs: usize,
+        actions: usize,
+        config: DdqnConfig,
+        seed: u64,
+    ) -> Result<Self, LearnError> {
         config.validate()?;
         if inputs == 0 {
-            return Err(LearnError::BadInput { width: 0, expected: 1 });
+            return Err(LearnError::BadInput {
+                width: 0,
+                expected: 1,
+            });
         }
         if actions == 0 {
-            return Err(LearnError::BadAction { action: 0, actions: 0 });
+            return Err(LearnError::BadAction {
+                action: 0,
+                actions: 0,
+            });
         }
         let device = device(&config.device)?;
         let rng = Rng::new(seed);
         let mut init = rng.fork(INIT_STREAM);
         let online = DuelingNet::new(inputs, &config.hidden, actions, &mut init, &device)?;
         let target = online.clone_detached()?;
-        let adam = Adam::new(&online.vars(), config.lr, config.adam_eps, config.weight_decay, config.max_grad_norm)?;
+        let adam = Adam::new(
+            &online.vars(),
+            config.lr,
+            config.adam_eps,
+            config.weight_decay,
+            config.max_grad_norm,
+        )?;
         let replay = Replay::new(inputs, config.buffer);
-        Ok(Self { config, device, online, target, adam, replay, rng, steps: 0, updates: 0, refill: 0, last_loss: None })
+        Ok(Self {
+            config,
+            device,
+            online,
+            target,
+            adam,
+            replay,
+            rng,
+            steps: 0,
+            updates: 0,
+            refill: 0,
+            last_loss: None,
+        })
     }
 
     /// Gradient updates made so far.
@@ -92,13 +121,17 @@ impl Ddqn {
 
     /// One gradient update on a sampled batch; returns the loss.
     pub fn update(&mut self) -> Result<f64, LearnError> {
-        let batch = self.replay.sample(self.config.batch, &mut self.rng, &self.device)?;
+        let batch = self
+            .replay
+            .sample(self.config.batch, &mut self.rng, &self.device)?;
         let loss = self.loss(&batch).map_err(be)?;
         let grads = loss.backward().map_err(be)?;
         self.adam.step(&self.online.vars(), &grads)?;
         self.updates += 1;
         match self.config.target {
-            TargetUpdate::Hard { period } if self.updates % period == 0 => self.target.follow(&self.online, 1.0)?,
+            TargetUpdate::Hard { period } if self.updates % period == 0 => {
+                self.target.follow(&self.online, 1.0)?
+            }
             TargetUpdate::Hard { .. } => {}
             TargetUpdate::Soft { tau } => self.target.follow(&self.online, tau)?,
         }
@@ -110,9 +143,22 @@ impl Ddqn {
     /// The Huber loss of the online Q(s, a) against `r + gamma * (1 - terminal) * Q_target(s', argmax_a'
     /// Q_online(s', a'))`, the targets held constant.
     fn loss(&self, b: &Batch) -> candle_core::Result<Tensor> {
-        let q = self.online.forward(&b.observations)?.gather(&b.actions, 1)?.squeeze(1)?;
-        let best = self.online.forward(&b.next_observations)?.detach().argmax_keepdim(D::Minus1)?;
-        let next_q = self.target.forward(&b.next_observations)?.detach().gather(&best, 1)?.squeeze(1)?;
+        let q = self
+            .online
+            .forward(&b.observations)?
+            .gather(&b.actions, 1)?
+            .squeeze(1)?;
+        let best = self
+            .online
+            .forward(&b.next_observations)?
+            .detach()
+            .argmax_keepdim(D::Minus1)?;
+        let next_q = self
+            .target
+            .forward(&b.next_observations)?
+            .detach()
+            .gather(&best, 1)?
+            .squeeze(1)?;
         let live = b.terminals.affine(-1.0, 1.0)?;
         let y = (&b.rewards + (next_q * live)?.affine(self.config.gamma, 0.0)?)?.detach();
         huber(&(q - y)?, self.config.huber_delta)
@@ -162,12 +208,25 @@ impl FeatureLearner for Ddqn {
         check_input(shape, t.observation)?;
         check_input(shape, t.next_observation)?;
         if t.action >= shape.1 {
-            return Err(LearnError::BadAction { action: t.action, actions: shape.1 });
+            return Err(LearnError::BadAction {
+                action: t.action,
+                actions: shape.1,
+            });
         }
         if !t.reward.is_finite() {
-            return Err(LearnError::BadParameter { name: "reward", value: t.reward, why: "a finite reward" });
+            return Err(LearnError::BadParameter {
+                name: "reward",
+                value: t.reward,
+                why: "a finite reward",
+            });
         }
-        self.replay.push(t.observation, t.action, t.reward, t.next_observation, t.terminal);
+        self.replay.push(
+            t.observation,
+            t.action,
+            t.reward,
+            t.next_observation,
+            t.terminal,
+        );
         self.steps += 1;
         let ready = self.steps >= self.config.learning_starts
             && self.replay.len() as u64 >= self.refill

@@ -116,7 +116,11 @@ fn max_grad_norm() -> f64 {
     10.0
 }
 fn epsilon() -> Schedule {
-    Schedule::Linear { start: 1.0, end: 0.05, steps: 5_000 }
+    Schedule::Linear {
+        start: 1.0,
+        end: 0.05,
+        steps: 5_000,
+    }
 }
 fn yes() -> bool {
     true
@@ -156,7 +160,11 @@ impl DdqnConfig {
     /// Refuse what the algorithm cannot use, naming the parameter.
     pub fn validate(&self) -> Result<(), LearnError> {
         if self.hidden.is_empty() || self.hidden.len() > MAX_LAYER {
-            return Err(bad("hidden", self.hidden.len() as f64, "one hidden layer or more"));
+            return Err(bad(
+                "hidden",
+                self.hidden.len() as f64,
+                "one hidden layer or more",
+            ));
         }
         if let Some(&w) = self.hidden.iter().find(|&&w| w == 0 || w > MAX_LAYER) {
             return Err(bad("hidden", w as f64, "each layer has 1 to 16384 units"));
@@ -175,10 +183,18 @@ impl DdqnConfig {
             return Err(bad("gamma", self.gamma, "in [0, 1]"));
         }
         if self.batch == 0 || self.batch > self.buffer {
-            return Err(bad("batch", self.batch as f64, "at least 1 and at most the buffer's capacity"));
+            return Err(bad(
+                "batch",
+                self.batch as f64,
+                "at least 1 and at most the buffer's capacity",
+            ));
         }
         if self.buffer > MAX_BUFFER {
-            return Err(bad("buffer", self.buffer as f64, "at most 2^26 transitions"));
+            return Err(bad(
+                "buffer",
+                self.buffer as f64,
+                "at most 2^26 transitions",
+            ));
         }
         if self.train_freq == 0 {
             return Err(bad("train_freq", 0.0, "at least 1 step between updates"));
@@ -187,7 +203,9 @@ impl DdqnConfig {
             return Err(bad("gradient_steps", 0.0, "at least 1"));
         }
         match self.target {
-            TargetUpdate::Hard { period: 0 } => return Err(bad("target.period", 0.0, "at least 1 update")),
+            TargetUpdate::Hard { period: 0 } => {
+                return Err(bad("target.period", 0.0, "at least 1 update"));
+            }
             TargetUpdate::Soft { tau } if !(tau > 0.0 && tau <= 1.0) => {
                 return Err(bad("target.tau", tau, "in (0, 1]"));
             }
@@ -197,11 +215,19 @@ impl DdqnConfig {
             return Err(bad("huber_delta", self.huber_delta, "> 0"));
         }
         if !(self.max_grad_norm.is_finite() && self.max_grad_norm >= 0.0) {
-            return Err(bad("max_grad_norm", self.max_grad_norm, ">= 0 (0: no clipping)"));
+            return Err(bad(
+                "max_grad_norm",
+                self.max_grad_norm,
+                ">= 0 (0: no clipping)",
+            ));
         }
         let (lo, hi) = self.epsilon.range();
         if !(0.0..=1.0).contains(&lo) || !(0.0..=1.0).contains(&hi) {
-            return Err(bad("epsilon", lo.min(hi), "a probability schedule, within [0, 1]"));
+            return Err(bad(
+                "epsilon",
+                lo.min(hi),
+                "a probability schedule, within [0, 1]",
+            ));
         }
         if self.device != "cpu" && self.device != "cuda" {
             return Err(bad("device", 0.0, "cpu or cuda"));
@@ -218,14 +244,63 @@ mod tests {
     fn defaults_validate_and_bad_values_name_their_parameter() {
         DdqnConfig::default().validate().unwrap();
         let cases: Vec<(DdqnConfig, &str)> = vec![
-            (DdqnConfig { hidden: vec![], ..Default::default() }, "hidden"),
-            (DdqnConfig { hidden: vec![64, 0], ..Default::default() }, "hidden"),
-            (DdqnConfig { lr: f64::NAN, ..Default::default() }, "lr"),
-            (DdqnConfig { gamma: 1.5, ..Default::default() }, "gamma"),
-            (DdqnConfig { batch: 100, buffer: 50, ..Default::default() }, "batch"),
-            (DdqnConfig { target: TargetUpdate::Soft { tau: 0.0 }, ..Default::default() }, "target.tau"),
-            (DdqnConfig { device: "tpu".into(), ..Default::default() }, "device"),
-            (DdqnConfig { epsilon: Schedule::Constant { value: 2.0 }, ..Default::default() }, "epsilon"),
+            (
+                DdqnConfig {
+                    hidden: vec![],
+                    ..Default::default()
+                },
+                "hidden",
+            ),
+            (
+                DdqnConfig {
+                    hidden: vec![64, 0],
+                    ..Default::default()
+                },
+                "hidden",
+            ),
+            (
+                DdqnConfig {
+                    lr: f64::NAN,
+                    ..Default::default()
+                },
+                "lr",
+            ),
+            (
+                DdqnConfig {
+                    gamma: 1.5,
+                    ..Default::default()
+                },
+                "gamma",
+            ),
+            (
+                DdqnConfig {
+                    batch: 100,
+                    buffer: 50,
+                    ..Default::default()
+                },
+                "batch",
+            ),
+            (
+                DdqnConfig {
+                    target: TargetUpdate::Soft { tau: 0.0 },
+                    ..Default::default()
+                },
+                "target.tau",
+            ),
+            (
+                DdqnConfig {
+                    device: "tpu".into(),
+                    ..Default::default()
+                },
+                "device",
+            ),
+            (
+                DdqnConfig {
+                    epsilon: Schedule::Constant { value: 2.0 },
+                    ..Default::default()
+                },
+                "epsilon",
+            ),
         ];
         for (c, name) in cases {
             match c.validate() {
@@ -237,7 +312,8 @@ mod tests {
 
     #[test]
     fn a_table_with_only_some_keys_takes_the_defaults() {
-        let c: DdqnConfig = toml::from_str("lr = 0.01\ntarget = { kind = \"soft\", tau = 0.005 }").unwrap();
+        let c: DdqnConfig =
+            toml::from_str("lr = 0.01\ntarget = { kind = \"soft\", tau = 0.005 }").unwrap();
         assert_eq!(c.lr, 0.01);
         assert_eq!(c.target, TargetUpdate::Soft { tau: 0.005 });
         assert_eq!(c.hidden, vec![64, 64]);

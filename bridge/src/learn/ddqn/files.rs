@@ -84,9 +84,14 @@ fn read(dir: &Path, name: &str, l: &Ddqn, steps: u64) -> Result<Named, LearnErro
 
 /// Continue from the files in `dir` and checkpoint.json's entry.
 pub fn load(l: &mut Ddqn, dir: &Path, saved: &serde_json::Value) -> Result<(), LearnError> {
-    let s: Saved = serde_json::from_value(saved.clone()).map_err(|e| bad_save(format!("checkpoint entry: {e}")))?;
+    let s: Saved = serde_json::from_value(saved.clone())
+        .map_err(|e| bad_save(format!("checkpoint entry: {e}")))?;
     let (inputs, actions) = l.shape();
-    if s.learner != LEARNER || s.inputs != inputs || s.actions != actions || s.hidden != l.config.hidden {
+    if s.learner != LEARNER
+        || s.inputs != inputs
+        || s.actions != actions
+        || s.hidden != l.config.hidden
+    {
         return Err(bad_save(format!(
             "the checkpoint is of {} {}x{:?}x{}, this learner is {LEARNER} {inputs}x{:?}x{actions}",
             s.learner, s.inputs, s.hidden, s.actions, l.config.hidden

@@ -5,8 +5,8 @@
 //! way PyTorch's `nn.Linear` does: weights and biases uniform in `[-1/sqrt(fan_in), 1/sqrt(fan_in))`.
 
 use super::tensors::{Named, be};
-use candle_core::{D, DType, Device, Tensor, Var};
 use crate::learn::{LearnError, Rng};
+use candle_core::{D, DType, Device, Tensor, Var};
 
 /// One fully connected layer: `y = x W^T + b`.
 #[derive(Debug, Clone)]
@@ -18,12 +18,25 @@ pub struct Layer {
 }
 
 impl Layer {
-    fn new(inputs: usize, outputs: usize, rng: &mut Rng, device: &Device) -> Result<Self, LearnError> {
+    fn new(
+        inputs: usize,
+        outputs: usize,
+        rng: &mut Rng,
+        device: &Device,
+    ) -> Result<Self, LearnError> {
         let bound = 1.0 / (inputs as f64).sqrt();
-        let mut draw = |n: usize| -> Vec<f32> { (0..n).map(|_| (bound * (2.0 * rng.unit() - 1.0)) as f32).collect() };
-        let weight = Tensor::from_vec(draw(outputs * inputs), (outputs, inputs), device).map_err(be)?;
+        let mut draw = |n: usize| -> Vec<f32> {
+            (0..n)
+                .map(|_| (bound * (2.0 * rng.unit() - 1.0)) as f32)
+                .collect()
+        };
+        let weight =
+            Tensor::from_vec(draw(outputs * inputs), (outputs, inputs), device).map_err(be)?;
         let bias = Tensor::from_vec(draw(outputs), outputs, device).map_err(be)?;
-        Ok(Self { weight: Var::from_tensor(&weight).map_err(be)?, bias: Var::from_tensor(&bias).map_err(be)? })
+        Ok(Self {
+            weight: Var::from_tensor(&weight).map_err(be)?,
+            bias: Var::from_tensor(&bias).map_err(be)?,
+        })
     }
 
     fn forward(&self, x: &Tensor) -> candle_core::Result<Tensor> {
@@ -43,7 +56,13 @@ pub struct DuelingNet {
 
 impl DuelingNet {
     /// A network of `inputs` -> `hidden`... -> (1 value, `actions` advantages), drawn from `rng`.
-    pub fn new(inputs: usize, hidden: &[usize], actions: usize, rng: &mut Rng, device: &Device) -> Result<Self, LearnError> {
+    pub fn new(
+        inputs: usize,
+        hidden: &[usize],
+        actions: usize,
+        rng: &mut Rng,
+        device: &Device,
+    ) -> Result<Self, LearnError> {
         let mut trunk = Vec::with_capacity(hidden.len());
         let mut width = inputs;
         for &h in hidden {
@@ -52,7 +71,13 @@ impl DuelingNet {
         }
         let value = Layer::new(width, 1, rng, device)?;
         let advantage = Layer::new(width, actions, rng, device)?;
-        Ok(Self { trunk, value, advantage, inputs, actions })
+        Ok(Self {
+            trunk,
+            value,
+            advantage,
+            inputs,
+            actions,
+        })
     }
 
     /// A copy with its own parameters (the target network at the start).
@@ -105,8 +130,9 @@ impl DuelingNet {
             let next = if tau >= 1.0 {
                 theirs.as_tensor().copy().map_err(be)?
             } else {
-                (theirs.as_tensor().affine(tau, 0.0).map_err(be)? + mine.as_tensor().affine(1.0 - tau, 0.0).map_err(be)?)
-                    .map_err(be)?
+                (theirs.as_tensor().affine(tau, 0.0).map_err(be)?
+                    + mine.as_tensor().affine(1.0 - tau, 0.0).map_err(be)?)
+                .map_err(be)?
             };
             mine.set(&next).map_err(be)?;
         }
@@ -116,7 +142,9 @@ impl DuelingNet {
     /// The parameters by name (`trunk.0.weight`, `value.bias`, ...), as the safetensors file keeps them.
     pub fn named(&self) -> Named {
         let mut out = Named::new();
-        let names = (0..self.trunk.len()).map(|i| format!("trunk.{i}")).chain(["value".into(), "advantage".into()]);
+        let names = (0..self.trunk.len())
+            .map(|i| format!("trunk.{i}"))
+            .chain(["value".into(), "advantage".into()]);
         for (name, layer) in names.zip(self.layers()) {
             out.insert(format!("{name}.weight"), layer.weight.as_tensor().clone());
             out.insert(format!("{name}.bias"), layer.bias.as_tensor().clone());
@@ -128,7 +156,9 @@ impl DuelingNet {
     /// or type, is an error.
     pub fn load_named(&self, tensors: &Named) -> Result<(), LearnError> {
         for (name, tensor) in self.named() {
-            let saved = tensors.get(&name).ok_or_else(|| super::tensors::bad_save(format!("no tensor {name}")))?;
+            let saved = tensors
+                .get(&name)
+                .ok_or_else(|| super::tensors::bad_save(format!("no tensor {name}")))?;
             if saved.dims() != tensor.dims() || saved.dtype() != DType::F32 {
                 return Err(super::tensors::bad_save(format!(
                     "{name} is {:?} {:?}, this network has {:?} f32",
@@ -139,14 +169,22 @@ impl DuelingNet {
             }
         }
         for (name, layer) in self.named_layers() {
-            layer.weight.set(&tensors[&format!("{name}.weight")]).map_err(be)?;
-            layer.bias.set(&tensors[&format!("{name}.bias")]).map_err(be)?;
+            layer
+                .weight
+                .set(&tensors[&format!("{name}.weight")])
+                .map_err(be)?;
+            layer
+                .bias
+                .set(&tensors[&format!("{name}.bias")])
+                .map_err(be)?;
         }
         Ok(())
     }
 
     fn named_layers(&self) -> Vec<(String, &Layer)> {
-        let names = (0..self.trunk.len()).map(|i| format!("trunk.{i}")).chain(["value".into(), "advantage".into()]);
+        let names = (0..self.trunk.len())
+            .map(|i| format!("trunk.{i}"))
+            .chain(["value".into(), "advantage".into()]);
         names.zip(self.layers()).collect()
     }
 }
@@ -160,10 +198,18 @@ mod tests {
         let dev = Device::Cpu;
         let net = DuelingNet::new(4, &[8, 8], 3, &mut Rng::new(1), &dev).unwrap();
         let again = DuelingNet::new(4, &[8, 8], 3, &mut Rng::new(1), &dev).unwrap();
-        let x = Tensor::from_vec(vec![0.1f32, -0.2, 0.3, 0.4, 1.0, 0.0, -1.0, 0.5], (2, 4), &dev).unwrap();
+        let x = Tensor::from_vec(
+            vec![0.1f32, -0.2, 0.3, 0.4, 1.0, 0.0, -1.0, 0.5],
+            (2, 4),
+            &dev,
+        )
+        .unwrap();
         let q = net.forward(&x).unwrap();
         assert_eq!(q.dims(), &[2, 3]);
-        assert_eq!(q.to_vec2::<f32>().unwrap(), again.forward(&x).unwrap().to_vec2::<f32>().unwrap());
+        assert_eq!(
+            q.to_vec2::<f32>().unwrap(),
+            again.forward(&x).unwrap().to_vec2::<f32>().unwrap()
+        );
         // mean_a Q = V: the advantages are centred.
         let mut h = x.clone();
         for l in &net.trunk {
@@ -177,8 +223,17 @@ mod tests {
         // A copy follows exactly; the bound of the uniform init holds.
         let other = DuelingNet::new(4, &[8, 8], 3, &mut Rng::new(2), &dev).unwrap();
         other.follow(&net, 1.0).unwrap();
-        assert_eq!(other.forward(&x).unwrap().to_vec2::<f32>().unwrap(), q.to_vec2::<f32>().unwrap());
-        let w = net.trunk[0].weight.as_tensor().flatten_all().unwrap().to_vec1::<f32>().unwrap();
+        assert_eq!(
+            other.forward(&x).unwrap().to_vec2::<f32>().unwrap(),
+            q.to_vec2::<f32>().unwrap()
+        );
+        let w = net.trunk[0]
+            .weight
+            .as_tensor()
+            .flatten_all()
+            .unwrap()
+            .to_vec1::<f32>()
+            .unwrap();
         assert!(w.iter().all(|v| v.abs() <= 0.5));
     }
 }

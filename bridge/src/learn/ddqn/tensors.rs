@@ -13,28 +13,42 @@ pub const LEARNER: &str = "ddqn";
 
 /// A candle error as a [`LearnError`].
 pub fn be(e: candle_core::Error) -> LearnError {
-    LearnError::Backend { learner: LEARNER, reason: e.to_string() }
+    LearnError::Backend {
+        learner: LEARNER,
+        reason: e.to_string(),
+    }
 }
 
 /// A saved learner that does not fit.
 pub fn bad_save(reason: String) -> LearnError {
-    LearnError::BadSave { learner: LEARNER, reason }
+    LearnError::BadSave {
+        learner: LEARNER,
+        reason,
+    }
 }
 
 /// Write `tensors` to `path` atomically (a temporary file renamed over it), so a run killed mid-write
 /// leaves the previous file whole.
 pub fn save(tensors: &Named, path: &Path) -> Result<(), LearnError> {
     let tmp = path.with_extension("safetensors.tmp");
-    candle_core::safetensors::save(tensors, &tmp)
-        .map_err(|e| LearnError::Backend { learner: LEARNER, reason: format!("writing {}: {e}", tmp.display()) })?;
-    std::fs::rename(&tmp, path)
-        .map_err(|e| LearnError::Backend { learner: LEARNER, reason: format!("renaming {}: {e}", tmp.display()) })
+    candle_core::safetensors::save(tensors, &tmp).map_err(|e| LearnError::Backend {
+        learner: LEARNER,
+        reason: format!("writing {}: {e}", tmp.display()),
+    })?;
+    std::fs::rename(&tmp, path).map_err(|e| LearnError::Backend {
+        learner: LEARNER,
+        reason: format!("renaming {}: {e}", tmp.display()),
+    })
 }
 
 /// Read the tensors of `path` onto `device`.
 pub fn load(path: &Path, device: &Device) -> Result<Named, LearnError> {
-    candle_core::safetensors::load(path, device)
-        .map_err(|e| bad_save(format!("reading {}: {e} (a damaged file: start the run again)", path.display())))
+    candle_core::safetensors::load(path, device).map_err(|e| {
+        bad_save(format!(
+            "reading {}: {e} (a damaged file: start the run again)",
+            path.display()
+        ))
+    })
 }
 
 /// The one `u64` a tensor of one `i64` holds (the counters stamped into each file), if it is one.
