@@ -12,8 +12,8 @@ use tether_emulator::rng::Rng;
 use tether_emulator::world::Env;
 use tether_emulator::world::cartpole::CartPole;
 
-/// The short run's experiment: CartPole's settings of experiments/cartpole-ddqn.toml, a smaller budget
-/// and a faster epsilon ramp. `{budget}`, `{replay}` are filled in per test.
+/// The short run's experiment: experiments/cartpole-ddqn.toml's settings with a smaller buffer, earlier
+/// learning starts and a faster epsilon ramp. `{budget}`, `{replay}` are filled in per test.
 const SHORT: &str = r#"
 name = "cartpole-ddqn-short"
 seed = 1
@@ -25,12 +25,12 @@ name = "cartpole"
 [learner]
 name = "ddqn"
 hidden = [64, 64]
-lr = 1e-3
+lr = 2.5e-3
 gamma = 0.99
 batch = 64
 buffer = 20000
 learning_starts = 500
-target = { kind = "soft", tau = 0.01 }
+target = { kind = "hard", period = 100 }
 epsilon = { kind = "linear", start = 1.0, end = 0.02, steps = 8000 }
 save_replay = REPLAY
 
@@ -46,8 +46,8 @@ window = 20
 checkpoint_every = 5
 "#;
 
-/// Steps of the learning test (about 30 s of CPU in a debug build).
-const LEARN_STEPS: u64 = 20_000;
+/// Steps of the learning test (about 40 s of CPU in a debug build).
+const LEARN_STEPS: u64 = 25_000;
 /// Steps of the determinism and resume tests: enough for hundreds of updates.
 const SMALL_STEPS: u64 = 1_500;
 
