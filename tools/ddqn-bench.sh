@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # DDQN training steps/s and batch-1 action selection, candle (bridge/benches/ddqn.rs) against PyTorch CPU
-# (tools/ddqn_torch_bench.py), one thread each, side by side, three rounds alternating; prints each line
+# (tools/ddqn_torch_bench.py), one thread each, side by side, ROUNDS (default 3) rounds alternating; prints each line
 # and the ratios of the medians. PyTorch from PyPI goes into target/torch-venv (never into the repo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,7 +11,7 @@ fi
 cargo build -q --release -p tether-bridge --bench ddqn
 bench=$(ls -t target/release/deps/ddqn-* | grep -v '\.d$' | head -1)
 out=$(mktemp)
-for round in 1 2 3; do
+for _ in $(seq "${ROUNDS:-3}"); do
     RAYON_NUM_THREADS=1 "$bench" --bench | tee -a "$out"
     OMP_NUM_THREADS=1 target/torch-venv/bin/python3 tools/ddqn_torch_bench.py | tee -a "$out"
 done
