@@ -12,8 +12,8 @@ use tether_emulator::rng::Rng;
 use tether_emulator::world::Env;
 use tether_emulator::world::cartpole::CartPole;
 
-/// The short run's experiment: experiments/cartpole-ddqn.toml's settings with a smaller buffer, earlier
-/// learning starts and a faster epsilon ramp. `{budget}`, `{replay}` are filled in per test.
+/// The short run's experiment: experiments/cartpole-ddqn.toml's learner, checkpoints every 5 episodes
+/// and 10 evaluation episodes. `{budget}`, `{replay}` are filled in per test.
 const SHORT: &str = r#"
 name = "cartpole-ddqn-short"
 seed = 1
