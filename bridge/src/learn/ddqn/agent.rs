@@ -121,6 +121,12 @@ impl Ddqn {
 
     /// One gradient update on a sampled batch; returns the loss.
     pub fn update(&mut self) -> Result<f64, LearnError> {
+        if self.replay.is_empty() {
+            return Err(LearnError::Backend {
+                learner: LEARNER,
+                reason: "no transition to learn from yet".into(),
+            });
+        }
         let batch = self
             .replay
             .sample(self.config.batch, &mut self.rng, &self.device)?;
