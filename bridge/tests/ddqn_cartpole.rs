@@ -12,8 +12,8 @@ use tether_emulator::rng::Rng;
 use tether_emulator::world::Env;
 use tether_emulator::world::cartpole::CartPole;
 
-/// The short run's experiment: experiments/cartpole-ddqn.toml's learner, checkpoints every 5 episodes
-/// and 10 evaluation episodes. `{budget}`, `{replay}` are filled in per test.
+/// The short run's experiment: a faster variant of experiments/cartpole-ddqn.toml (64-64, lr 2.5e-3,
+/// hard target updates every 100 updates, epsilon over 8k steps), checkpoints every 5 episodes. `{budget}`, `{replay}` are filled in per test.
 const SHORT: &str = r#"
 name = "cartpole-ddqn-short"
 seed = 1
