@@ -3,6 +3,9 @@
 use super::registry::{LearnerEntry, LearnerSpec};
 use crate::learn::compact_q::{CompactQ, CompactQConfig};
 use crate::learn::crawler::{CrawlerConfig, CrawlerLearner};
+use crate::learn::ddqn::{Ddqn, DdqnConfig};
+use super::agent::{Agent, Input};
+use super::error::ExperimentError;
 use crate::learn::dyna_q::{DynaQ, DynaQConfig};
 use crate::learn::episodic_q::{EpisodicQ, EpisodicQConfig};
 use crate::learn::pas::{PasConfig, PasLearner};
@@ -21,6 +24,7 @@ pub static LEARNERS: &[LearnerEntry] = &[
     LearnerEntry::of::<CrawlerConfig>(),
     LearnerEntry::of::<EpisodicQConfig>(),
     LearnerEntry::of::<RelationalQConfig>(),
+    LearnerEntry::of::<DdqnConfig>(),
 ];
 
 impl LearnerSpec for RelationalQConfig {
@@ -28,6 +32,19 @@ impl LearnerSpec for RelationalQConfig {
     const ABOUT: &'static str = "relational Q-learning (004): Q-values in a logical decision tree grown by TG, background knowledge in [learner.knowledge], episodic backward updates; the e-puck only";
     fn build(&self, states: usize, actions: usize, seed: u64) -> Result<Box<dyn Learner>, LearnError> {
         Ok(Box::new(RelationalQ::new(states, actions, self.clone(), seed)?))
+    }
+}
+
+impl LearnerSpec for DdqnConfig {
+    const NAME: &'static str = "ddqn";
+    const ABOUT: &'static str = "Dueling Double DQN (candle) on sensor readings (one-hot states): hidden, lr, gamma, batch, buffer, \
+         learning_starts, train_freq, target (hard period | soft tau), huber_delta, max_grad_norm, epsilon, save_replay, device";
+    fn build_agent(&self, input: Input, actions: usize, seed: u64) -> Result<Agent, ExperimentError> {
+        let (width, one_hot) = match input {
+            Input::States(n) => (n, Some(n)),
+            Input::Features(n) => (n, None),
+        };
+        Ok(Agent::Features { learner: Box::new(Ddqn::new(width, actions, self.clone(), seed)?), one_hot })
     }
 }
 

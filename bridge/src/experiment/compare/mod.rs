@@ -14,10 +14,11 @@ mod figure;
 use super::config::Experiment;
 use super::direct::{EVAL_STREAM, WORLD_STREAM, build};
 use super::error::ExperimentError;
-use super::eval::{EPISODE_STEP_CAP, discrete};
+use super::agent::Agent;
+use super::eval::EPISODE_STEP_CAP;
 use super::overrides::{self, Assignment};
 use super::rundir::{self, write_atomic};
-use crate::learn::{Learner, Rules, Transition};
+use crate::learn::Rules;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -120,11 +121,11 @@ fn run_one(exp: &Experiment, test: &Experiment, plan: &Plan) -> Result<RunRecord
     let (mut env, mut learner) = build(exp, WORLD_STREAM)?;
     let mut episodes = Vec::with_capacity((plan.train + plan.test) as usize);
     for _ in 0..plan.train {
-        episodes.push(episode(env.as_mut(), learner.as_mut(), true)?);
+        episodes.push(episode(env.as_mut(), &mut learner, true)?);
     }
     let (mut test_env, _) = build(test, EVAL_STREAM)?;
     for _ in 0..plan.test {
-        episodes.push(episode(test_env.as_mut(), learner.as_mut(), false)?);
+        episodes.push(episode(test_env.as_mut(), &mut learner, false)?);
     }
     Ok(RunRecord {
         name: exp.body.name.clone(),
@@ -134,43 +135,23 @@ fn run_one(exp: &Experiment, test: &Experiment, plan: &Plan) -> Result<RunRecord
     })
 }
 
-fn episode(
-    env: &mut dyn Env,
-    learner: &mut dyn Learner,
-    learn: bool,
-) -> Result<Episode, ExperimentError> {
-    let first = env.reset();
-    let mut state = discrete(env, &first)?;
+fn episode(env: &mut dyn Env, agent: &mut Agent, learn: bool) -> Result<Episode, ExperimentError> {
+    let mut obs = env.reset();
     let (mut steps, mut ret) = (0u64, 0.0);
     loop {
-        let action = if learn {
-            learner.select(state)?
-        } else {
-            learner.exploit(state)?
-        };
+        let action = if learn { agent.select(&obs)? } else { agent.exploit(&obs)? };
         let step = env.step(action)?;
-        let next = discrete(env, &step.observation)?;
         if learn {
-            learner.learn(&Transition {
-                state,
-                action,
-                reward: step.reward,
-                next_state: next,
-                terminal: step.terminated,
-            })?;
+            agent.learn(&obs, action, step.reward, &step.observation, step.terminated)?;
         } else {
-            learner.advance(state, action)?;
+            agent.advance(&obs, action)?;
         }
         steps += 1;
         ret += step.reward;
-        state = next;
+        obs = step.observation;
         if step.terminated || step.truncated || steps >= EPISODE_STEP_CAP {
-            learner.end_episode()?;
-            return Ok(Episode {
-                steps,
-                ret,
-                score: env.score(),
-            });
+            agent.end_episode()?;
+            return Ok(Episode { steps, ret, score: env.score() });
         }
     }
 }
