@@ -15,6 +15,8 @@ use robust::{Wire, compact_q, io_server, quiet};
 robust_images! {
     io_server_alice: "atmega328p/io-server-alice.elf", Wire::IoServer(io_server::ALICE);
     io_server_qbert: "atmega328p/io-server-qbert.elf", Wire::IoServer(io_server::QBERT);
+    io_server_qbot: "atmega328p/io-server-qbot.elf", Wire::IoServer(io_server::QBOT);
+    io_server_qbot9: "atmega328p/io-server-qbot9.elf", Wire::IoServer(io_server::QBOT9);
     io_server_firmata: "atmega328p/io-server-firmata.elf", Wire::Firmata;
     crawler_q: "atmega328p/crawler-q.elf", Wire::CrawlerQ;
     compact_q_avr: "atmega328p/compact-q.elf", Wire::CompactQ(compact_q::AVR);

@@ -11,8 +11,10 @@ use super::tether::{Expect, Host, Model, Tally, firmware_lib_decode};
 /// What differs between io-server images.
 #[derive(Debug, Clone, Copy)]
 pub struct IoServerSpec {
-    /// The robot of the pin map (`alice`, `qbert`): qbert's Observation is its joint angles.
-    pub robot: &'static str,
+    /// The robot of the pin map: what Observe reports and what Act does.
+    pub robot: Robot,
+    /// Actions Act takes (ROBOT_ACTION_COUNT): the stream's bad actions start here.
+    pub actions: u8,
     /// The firmware's TETHER_STREAM_BUF.
     pub decoder_buf: usize,
     /// Cycles of one byte on the wire.
@@ -43,9 +45,25 @@ pub struct IoServerSpec {
     pub counters: bool,
 }
 
+/// The robot of an io-server pin map (firmware/io-server/robots/*.h, robot.c's kinds).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Robot {
+    /// An H-bridge or wheel robot: Observation is the IR sensors' ADC readings.
+    Alice,
+    /// qbert's arm: Observation is its two joint angles, Act sets one to 60 or 120 degrees.
+    Qbert,
+    /// The quadruped (ROBOT_KIND_QUAD): Observation is 4 grid positions and the limit mask, Act moves
+    /// motor j by c = 3b - 2 positions for bit b of the action, clamped to 0..positions.
+    Quad {
+        /// Grid positions per motor (ROBOT_QUAD_POSITIONS).
+        positions: u8,
+    },
+}
+
 /// io-server-alice on the ATmega328P (117,647 baud: 10 bits of 136 cycles a byte).
 pub const ALICE: IoServerSpec = IoServerSpec {
-    robot: "alice",
+    robot: Robot::Alice,
+    actions: 4,
     decoder_buf: 64,
     byte_cycles: 1_360,
     volts: &[0.3, 1.1, 2.2, 2.9, 4.1, 4.9],
@@ -64,10 +82,28 @@ pub const ALICE: IoServerSpec = IoServerSpec {
 
 /// io-server-qbert on the ATmega328P: its arms hold two servo slots from boot.
 pub const QBERT: IoServerSpec = IoServerSpec {
-    robot: "qbert",
+    robot: Robot::Qbert,
     boot_servos: &[9, 10],
     encoders: 1,
     ..ALICE
+};
+
+/// io-server-qbot on the ATmega328P (robots/qbot.h): four servos on D9..D12 from boot, so every
+/// slot is full and another pin's attach is Busy until the stream detaches one; step marker D13.
+pub const QBOT: IoServerSpec = IoServerSpec {
+    robot: Robot::Quad { positions: 5 },
+    actions: 16,
+    servo_pins: &[9, 10, 11, 12, 18, 19],
+    boot_servos: &[9, 10, 11, 12],
+    read_pin: 8,
+    encoders: 0,
+    ..ALICE
+};
+
+/// io-server-qbot9 (robots/qbot9.h): the quadruped with 9 grid positions.
+pub const QBOT9: IoServerSpec = IoServerSpec {
+    robot: Robot::Quad { positions: 9 },
+    ..QBOT
 };
 
 /// Counter indexes of counters.h past the six ErrorCodes.
@@ -82,8 +118,9 @@ pub struct IoServer {
     identity: Option<Body>,
     /// Pins with a servo attached, as the firmware's slots hold them.
     servos: Vec<u8>,
-    /// qbert's joint angles (shoulder, elbow), as its Observation reports them.
-    joints: [u16; 2],
+    /// The robot's Observation.sensors as the model follows them (qbert's joint angles; the quadruped's
+    /// positions and limit mask).
+    joints: Vec<u16>,
     last_device_us: u32,
     last_millis: u32,
 }
@@ -95,7 +132,15 @@ impl IoServer {
             spec,
             identity: None,
             servos: spec.boot_servos.to_vec(),
-            joints: [60, 60],
+            joints: match spec.robot {
+                Robot::Alice => Vec::new(),
+                Robot::Qbert => vec![60, 60],
+                // robot_init: every motor at (positions - 1) / 2, no limit.
+                Robot::Quad { positions } => {
+                    let mid = u16::from((positions - 1) / 2);
+                    vec![mid, mid, mid, mid, 0]
+                }
+            },
             last_device_us: 0,
             last_millis: 0,
         }
@@ -118,8 +163,40 @@ impl IoServer {
                 value: ServoValue::Micros(544 + rng.below(1_857) as u16),
             },
             _ => Body::Act {
-                action: rng.below(4) as u8,
+                action: rng.below(u64::from(self.spec.actions)) as u8,
             },
+        }
+    }
+
+    /// What an Act does to the robot's Observation (robot.c's robot_act).
+    fn act(&mut self, action: u8) {
+        match self.spec.robot {
+            Robot::Alice => {}
+            Robot::Qbert => {
+                let deg = if action % 2 == 0 { 120 } else { 60 };
+                self.joints[usize::from(action / 2)] = deg;
+            }
+            Robot::Quad { positions } => {
+                let top = u16::from(positions) - 1;
+                let mut mask = 0;
+                for j in 0..4 {
+                    let p = &mut self.joints[j];
+                    if action >> j & 1 == 1 {
+                        // Up one, or against the top end.
+                        if *p < top {
+                            *p += 1;
+                        } else {
+                            mask |= 1 << j;
+                        }
+                    } else if *p >= 2 {
+                        *p -= 2;
+                    } else {
+                        *p = 0;
+                        mask |= 1 << j;
+                    }
+                }
+                self.joints[4] = mask;
+            }
         }
     }
 }
@@ -230,7 +307,8 @@ impl Model for IoServer {
                 max_pulse_us: 1_000,
             },
             10 => Body::Act {
-                action: 4 + rng.below(252) as u8,
+                action: (u64::from(self.spec.actions)
+                    + rng.below(256 - u64::from(self.spec.actions))) as u8,
             },
             _ => Body::SetPinMode {
                 pin: 2 + rng.below(12) as u8,
@@ -293,14 +371,13 @@ impl Model for IoServer {
                     })
                 }
             }
-            Body::Act { action } if self.spec.robot == "qbert" => {
-                let deg = if action % 2 == 0 { 120 } else { 60 };
-                self.joints[usize::from(action / 2)] = deg;
+            Body::Act { action } => {
+                self.act(action);
                 Expect::Reply(seq, body.clone())
             }
-            // qbert's joints as they are when the Observe is sent (an Act may follow before the reply is
-            // checked): the expectation carries them.
-            Body::Observe if self.spec.robot == "qbert" => Expect::Reply(
+            // The robot's joints as they are when the Observe is sent (an Act may follow before the
+            // reply is checked): the expectation carries them.
+            Body::Observe if self.spec.robot != Robot::Alice => Expect::Reply(
                 seq,
                 Body::Observation {
                     sensors: self.joints.iter().copied().collect(),
@@ -450,7 +527,7 @@ impl IoServer {
                     millis,
                 },
             ) => {
-                assert_eq!(sensors, joints, "qbert's joints");
+                assert_eq!(sensors, joints, "the robot's joints");
                 assert!(*millis >= self.last_millis, "millis went back");
                 self.last_millis = *millis;
                 assert_eq!(encoders.len(), self.spec.encoders);
