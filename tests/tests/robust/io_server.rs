@@ -6,7 +6,7 @@ use tether_emulator::rng::Rng;
 use tether_protocol::{Body, Envelope, ErrorCode, PinMode, ServoValue};
 
 use super::chip::Chip;
-use super::tether::{Expect, Host, Model, Tally, firmware_lib_decode};
+use super::tether::{Expect, Host, Model, Tally, firmware_lib_decode, index_of};
 
 /// What differs between io-server images.
 #[derive(Debug, Clone, Copy)]
@@ -43,6 +43,21 @@ pub struct IoServerSpec {
     pub encoders: usize,
     /// Whether it keeps counters.h's counters and answers RewardStatsRead with them.
     pub counters: bool,
+    /// The C array that holds them (counters.h's `counters`, the PIC's `pic_counters`).
+    pub counters_symbol: &'static str,
+    /// Existing pins that take no digital mode (the USART's): the stream's bad pins, with those past
+    /// `pins`.
+    pub undigital_pins: &'static [u8],
+    /// Digital-only pins SetPinMode(Analog) is refused on.
+    pub unanalog_pins: &'static [u8],
+    /// Request variant indexes answered UnknownMessage before any field is read (the PIC's learner
+    /// commands; the ATmega reads them first, so a malformed one is Undecodable there).
+    pub unread: &'static [u64],
+    /// Whether the variant index is read as postcard reads a u32 (cq_wire.c's `cq_get_u32`: a fifth
+    /// varint byte above 0x0F is Undecodable), not as firmware/lib's any-value varint.
+    pub index_u32: bool,
+    /// Whether the host waits for each piece's replies (a slow link with a small receive ring).
+    pub piecewise: bool,
 }
 
 /// The robot of an io-server pin map (firmware/io-server/robots/*.h, robot.c's kinds).
@@ -78,6 +93,47 @@ pub const ALICE: IoServerSpec = IoServerSpec {
     min_interval_ms: 10,
     encoders: 2,
     counters: true,
+    counters_symbol: "counters",
+    undigital_pins: &[0, 1],
+    unanalog_pins: &[2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13],
+    unread: &[],
+    index_u32: false,
+    piecewise: false,
+};
+
+/// io-server-alice on the PIC16F877 (firmware/io-server/pic_main.c, robots/alice_pic16f877.h):
+/// 19,231 baud (10 bits of 52 instruction cycles a byte), compact-q's 24-byte decoder (a longer frame
+/// is TooLong), pins 8 x port + bit (35), 5 ports, 2 servo slots, SamplingInterval from 40 ms.
+pub const ALICE_PIC: IoServerSpec = IoServerSpec {
+    robot: Robot::Alice,
+    actions: 4,
+    decoder_buf: 24,
+    byte_cycles: 520,
+    // AN0..AN4 (RA0-RA3, RA5); AN5..AN7 are RE0-RE2, digital until asked.
+    volts: &[0.3, 1.1, 2.2, 2.9, 4.1],
+    adc_full: 1024.0,
+    adc_channels: 8,
+    // Port D: none of Alice's pins.
+    servo_pins: &[24, 25, 26],
+    boot_servos: &[],
+    servo_slots: 2,
+    read_pin: 30,
+    pins: 35,
+    ports: 5,
+    min_interval_ms: 40,
+    encoders: 2,
+    counters: true,
+    counters_symbol: "pic_counters",
+    // RC6 / RC7, the USART's.
+    undigital_pins: &[22, 23],
+    // RA4, port B, ports C and D.
+    unanalog_pins: &[
+        4, 8, 9, 10, 11, 12, 16, 17, 18, 19, 20, 21, 24, 25, 26, 27, 28, 29, 30, 31,
+    ],
+    // LearnStart, QTableRead.
+    unread: &[25, 29],
+    index_u32: true,
+    piecewise: true,
 };
 
 /// io-server-qbert on the ATmega328P: its arms hold two servo slots from boot.
@@ -168,6 +224,21 @@ impl IoServer {
         }
     }
 
+    /// What the firmware's request decoder makes of a good-CRC payload.
+    fn decode(&self, payload: &[u8]) -> Result<Envelope, (u8, ErrorCode)> {
+        let seq = payload.first().copied().unwrap_or(0);
+        let rest = payload.get(1..).unwrap_or_default();
+        let fifth_over =
+            rest.len() >= 5 && rest[..4].iter().all(|b| b & 0x80 != 0) && rest[4] > 0x0F;
+        if self.spec.index_u32 && fifth_over {
+            return Err((seq, ErrorCode::Undecodable));
+        }
+        match index_of(rest) {
+            Some(i) if self.spec.unread.contains(&i) => Err((seq, ErrorCode::UnknownMessage)),
+            _ => firmware_lib_decode(payload),
+        }
+    }
+
     /// What an Act does to the robot's Observation (robot.c's robot_act).
     fn act(&mut self, action: u8) {
         match self.spec.robot {
@@ -234,7 +305,7 @@ impl Model for IoServer {
         self.spec.byte_cycles
     }
     fn piecewise(&self) -> bool {
-        false
+        self.spec.piecewise
     }
     fn prepare(&mut self, host: &mut Host, boot: &Envelope) {
         assert!(
@@ -253,8 +324,9 @@ impl Model for IoServer {
         let adc = u64::from(self.spec.adc_channels);
         let pins = self.spec.pins as u64;
         let bad_pin = |rng: &mut Rng| {
+            let usart = self.spec.undigital_pins;
             if rng.below(2) == 0 {
-                rng.below(2) as u8
+                usart[rng.below(usart.len() as u64) as usize]
             } else {
                 (pins + rng.below(256 - pins)) as u8
             }
@@ -311,7 +383,8 @@ impl Model for IoServer {
                     + rng.below(256 - u64::from(self.spec.actions))) as u8,
             },
             _ => Body::SetPinMode {
-                pin: 2 + rng.below(12) as u8,
+                pin: self.spec.unanalog_pins
+                    [rng.below(self.spec.unanalog_pins.len() as u64) as usize],
                 mode: PinMode::Analog,
             },
         };
@@ -389,7 +462,7 @@ impl Model for IoServer {
         }
     }
     fn unplanned(&mut self, payload: &[u8]) -> Expect {
-        match firmware_lib_decode(payload) {
+        match self.decode(payload) {
             Err((seq, code)) => Expect::Exact(Envelope {
                 seq,
                 body: Body::Error { code },
@@ -406,7 +479,8 @@ impl Model for IoServer {
     fn changes_state(&self, payload: &[u8]) -> bool {
         // A request io-server takes, decoded whole: its effect (a pin mode, reports turned on) is not
         // followed by the model.
-        firmware_lib_decode(payload).is_ok_and(|env| !unknown_to_io_server(&env.body))
+        self.decode(payload)
+            .is_ok_and(|env| !unknown_to_io_server(&env.body))
     }
     fn indexes(&self) -> &[u8] {
         &[
@@ -425,7 +499,7 @@ impl Model for IoServer {
     }
     fn input_lost(&self, chip: &Chip) -> u64 {
         COUNTER_UART_LOSSES
-            .map(|i| u64::from(chip.c_u16("counters", i as u32).unwrap_or(0)))
+            .map(|i| u64::from(chip.c_u16(self.spec.counters_symbol, i as u32).unwrap_or(0)))
             .sum()
     }
     fn is_report(&mut self, _got: &Envelope) -> bool {
@@ -499,7 +573,8 @@ impl IoServer {
                 assert_eq!(h, host_time_us);
                 assert!(
                     device_time_us.wrapping_sub(self.last_device_us) < 1 << 31,
-                    "device time went back"
+                    "device time went back: {device_time_us} after {}",
+                    self.last_device_us
                 );
                 self.last_device_us = *device_time_us;
             }

@@ -116,8 +116,9 @@ fn drive_tether(
 /// One `#[test]` per image: `name: "mcu/file", Wire::...;`.
 #[macro_export]
 macro_rules! robust_images {
-    ($($name:ident: $image:literal, $wire:expr;)*) => {
+    ($($(#[$attr:meta])* $name:ident: $image:literal, $wire:expr;)*) => {
         $(
+            $(#[$attr])*
             #[test]
             fn $name() {
                 robust::run($image, $wire);
