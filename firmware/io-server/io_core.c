@@ -21,11 +21,18 @@ static uint8_t port_last[IO_PORTS];  /* levels last reported */
 static uint8_t port_fresh;           /* bit p: report port p even if unchanged */
 static uint16_t interval_ms;
 static uint32_t last_report_ms;
+/* Exactly-once Act (a rule of the wire, protocol/src/message.rs): the seq of
+ * the last request when it was an Act that acted (0: none; seq 0 is the
+ * device's).  A retry with the same seq and nothing in between gets its
+ * ActDone again (millis: now; the PIC's RAM has no 4 bytes to keep the
+ * first's) instead of a second step. */
+static uint8_t act_seq;
 
 void io_core_init(void)
 {
     uint8_t i;
     report_seq = 1u; /* the boot Identity has seq 0 */
+    act_seq = 0u;
     analog_reports = 0u;
     digital_reports = 0u;
     port_fresh = 0u;
@@ -85,11 +92,19 @@ static void counters_reply(uint16_t first)
     io_rep.u.reward_stats.first_minute = first;
     io_rep.u.reward_stats.total_minutes = COUNTER_COUNT;
     io_rep.u.reward_stats.count = 0;
-    for (i = 0; i < TETHER_REWARD_STATS_CAP && first + i < COUNTER_COUNT; i++) {
-        io_rep.u.reward_stats.sums[i] = (int16_t)counter_get((uint8_t)(first + i));
-        io_rep.u.reward_stats.count++;
+    /* Every counter fits one reply (COUNTER_COUNT <= TETHER_REWARD_STATS_CAP),
+     * so the loop runs on 8 bits from the first one asked for. */
+    if (first >= COUNTER_COUNT) {
+        return;
+    }
+    io_rep.u.reward_stats.count = (uint8_t)(COUNTER_COUNT - first);
+    for (i = 0; i < io_rep.u.reward_stats.count; i++) {
+        io_rep.u.reward_stats.sums[i] = (int16_t)counter_get((uint8_t)(i + first));
     }
 }
+#if COUNTER_COUNT > TETHER_REWARD_STATS_CAP
+#error "counters_reply: more counters than one RewardStats carries"
+#endif
 
 /* Acts on io_req; fills io_rep and returns TETHER_CODE_NONE, or returns the
  * ErrorCode to reply with. */
@@ -176,7 +191,13 @@ static uint8_t dispatch(void)
         robot_observe(&io_rep.u.observation);
         break;
     case TETHER_ACT:
-        code = robot_act(io_req.u.act.action);
+        if (io_req.seq != act_seq || act_seq == 0u) {
+            act_seq = 0u;
+            code = robot_act(io_req.u.act.action);
+            if (code == TETHER_CODE_NONE) {
+                act_seq = io_req.seq;
+            }
+        }
         io_rep.kind = TETHER_ACT_DONE;
         io_rep.u.act_done.action = io_req.u.act.action;
         io_rep.u.act_done.millis = clock_millis();
@@ -195,6 +216,9 @@ static uint8_t dispatch(void)
 void io_answer(void)
 {
     uint8_t code;
+    if (io_req.kind != TETHER_ACT) {
+        act_seq = 0u; /* any other request in between forgets the Act */
+    }
     if (io_req.kind == TETHER_IDENTITY_REQUEST) {
         counter_inc(COUNTER_REQUESTS_OK);
         io_send_identity(io_req.seq);

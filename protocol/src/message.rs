@@ -74,6 +74,17 @@
 //! * [`ErrorCode`]: 0 `BadCrc`, 1 `Undecodable`, 2 `UnknownMessage`, 3 `OutOfRange`, 4 `Busy`,
 //!   5 `TooLong`.
 //!
+//! # Retries: one seq, and Act exactly once
+//!
+//! A host that retries a request (its reply lost or late) sends it again with the seq of its first
+//! attempt, never a fresh one; any reply with that seq answers the request, and replies after the
+//! first are duplicates. A device answers a repeated `Act`, one carrying the seq of the last request
+//! it took when that request was an `Act` that acted, with nothing taken in between, by sending
+//! `ActDone` again (`millis`: the device's time now) without acting a second time. Any other request
+//! in between (a `Ping`, an `Observe`, a refused `Act`) makes it forget; frames it cannot decode do
+//! not. Seq 0 is the device's and is never remembered. Other requests are idempotent or state their
+//! result (a second `SetPinMode` is the same mode), so they are simply carried out again.
+//!
 //! Every host->device message encodes to at most [`MAX_REQUEST_BODY`] bytes of body, so its whole
 //! frame fits [`crate::MAX_REQUEST_FRAME`] (well inside a 64-byte receive buffer); every message
 //! fits [`crate::MAX_FRAME`].
@@ -303,7 +314,8 @@ pub enum Body {
         /// Wheel encoder counts since reset.
         encoders: Vec<i32, ENCODER_CAP>,
     },
-    /// 23, H->D: robot step, carry out an action.
+    /// 23, H->D: robot step, carry out an action. Exactly once per seq: a retry with the same seq
+    /// and nothing in between is answered `ActDone` again without acting (module docs, "Retries").
     Act {
         /// Action index, as the firmware numbers its actions.
         action: u8,

@@ -253,8 +253,11 @@ impl<L: Link> Session<L> {
         let mut attempts: Vec<Attempt> = Vec::new();
         let mut tries = 0u32;
         let mut reconnects = 0u32;
+        // Every attempt carries the first one's seq: a device that saw the request and lost its reply
+        // knows the retry for the same request (io-server re-sends an Act's ActDone without acting
+        // again), and a reply to any attempt answers the request.
+        let seq = self.take_seq();
         while tries <= self.config.retries {
-            let seq = self.take_seq();
             let sent_at = self.link.now();
             if let Err(e) = self.send(&Envelope { seq, body: body.clone() }) {
                 reconnects += 1;
@@ -296,7 +299,9 @@ impl<L: Link> Session<L> {
     fn await_reply(&mut self, request: &Body, expect: &Expect, attempts: &[Attempt]) -> Result<Wait, SessionError> {
         let deadline = self.link.now() + self.config.timeout;
         while let Some(env) = self.next_frame(deadline)? {
-            let ours = attempts.iter().find(|a| a.seq == env.seq).copied();
+            // Attempts share a seq: the latest one sent is the round trip's start (a lower bound when the
+            // reply was to an earlier one).
+            let ours = attempts.iter().rev().find(|a| a.seq == env.seq).copied();
             let is_error = matches!(env.body, Body::Error { .. });
             if let Some(attempt) = ours {
                 if is_error || (env.body.index() == expect.reply && request::answers(request, &env.body)) {
@@ -362,6 +367,9 @@ impl<L: Link> Session<L> {
 
     fn remember_answered(&mut self, attempts: &[Attempt]) {
         for a in attempts {
+            if self.answered.back() == Some(&a.seq) {
+                continue;
+            }
             if self.answered.len() >= ANSWERED_MEMORY {
                 self.answered.pop_front();
             }

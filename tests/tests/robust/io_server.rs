@@ -179,6 +179,11 @@ pub struct IoServer {
     joints: Vec<u16>,
     last_device_us: u32,
     last_millis: u32,
+    /// The seq of the last request the firmware took when it was an Act that acted (io_core.c's
+    /// `act_seq`, the exactly-once rule): an Act with it next is answered without acting.
+    act_seq: Option<u8>,
+    /// Acts answered again without acting.
+    repeats: u64,
 }
 
 impl IoServer {
@@ -199,6 +204,8 @@ impl IoServer {
             },
             last_device_us: 0,
             last_millis: 0,
+            act_seq: None,
+            repeats: 0,
         }
     }
 
@@ -444,8 +451,15 @@ impl Model for IoServer {
                     })
                 }
             }
+            // Exactly once: the retry of the Act just taken gets its ActDone again, no second step.
+            Body::Act { .. } if self.act_seq == Some(seq) => {
+                self.repeats += 1;
+                Expect::Reply(seq, body.clone())
+            }
             Body::Act { action } => {
                 self.act(action);
+                // Seq 0 is the firmware's "none".
+                self.act_seq = (seq != 0).then_some(seq);
                 Expect::Reply(seq, body.clone())
             }
             // The robot's joints as they are when the Observe is sent (an Act may follow before the
@@ -474,6 +488,22 @@ impl Model for IoServer {
                 },
             }),
             Ok(env) => Expect::Any(env.seq),
+        }
+    }
+    fn retries(&self) -> bool {
+        true
+    }
+    fn decoded(&mut self, payload: &[u8]) {
+        match self.decode(payload) {
+            // A valid Act: on_checked applies the rule (random payloads never decode as one).
+            Ok(Envelope {
+                body: Body::Act { action },
+                ..
+            }) if action < self.spec.actions => {}
+            // Any other request the firmware takes (a refused Act too) forgets the Act.
+            Ok(_) => self.act_seq = None,
+            // Refused by the decoder: not a request, nothing forgotten.
+            Err(_) => {}
         }
     }
     fn changes_state(&self, payload: &[u8]) -> bool {
@@ -513,6 +543,14 @@ impl Model for IoServer {
         } else {
             "no error counters in this image".to_owned()
         };
+        assert!(
+            self.repeats > 0 || tally.checked < 1_000,
+            "no Act retried with its seq in the stream"
+        );
+        let counts = format!(
+            "{counts}; {} Acts retried with their seq, answered without acting",
+            self.repeats
+        );
         if let Some(boots) = host.chip.c_global("io_boots", 0) {
             assert_eq!(
                 boots, 1,

@@ -101,6 +101,14 @@ pub trait Model {
     /// Received bytes the firmware says it lost so far (its receive ring full, overruns, frame errors):
     /// the stream is paced so that none is, and the harness checks after every unit.
     fn input_lost(&self, chip: &Chip) -> u64;
+    /// Whether the stream now and then sends the previous checked request again with its seq, as a
+    /// session retries one whose reply was lost (io-server's exactly-once Act).
+    fn retries(&self) -> bool {
+        false
+    }
+    /// Every good-CRC payload the device takes, in order, before its expectation is asked for (the
+    /// model forgets what a request in between makes the firmware forget).
+    fn decoded(&mut self, _payload: &[u8]) {}
     /// After the stream: the device's own counts against the host's (where the firmware keeps them),
     /// returning what to print.
     fn finish(&mut self, host: &mut Host, seq: u8, tally: &Tally) -> String;
@@ -210,6 +218,8 @@ pub struct Tally {
     pub checked: u64,
     /// Units sent hard on the previous one.
     pub bursts: u64,
+    /// Checked requests sent again with their first seq (a retry).
+    pub retried: u64,
     /// Error replies predicted, by ErrorCode.
     pub errors: [u64; ERROR_CODES],
     /// Empty frames (0x00 with nothing before it).
@@ -245,6 +255,8 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
     let buf = model.decoder_buf() as u64;
     // The longest a piece waited for all its replies, in cycles.
     let mut longest = 0u64;
+    // The previous unit's checked request, for a retry.
+    let mut last_checked: Option<(u8, Body)> = None;
 
     for unit in 0..frames {
         seq = seq.wrapping_add(1);
@@ -321,19 +333,30 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
             }
             _ => {
                 tally.checked += 1;
-                let body = model.checked(&mut rng);
+                // A retry: the previous request again, with its seq.
+                let (s, body) = match last_checked.take() {
+                    Some(last) if model.retries() && rng.below(4) == 0 => {
+                        tally.retried += 1;
+                        last
+                    }
+                    _ => (seq, model.checked(&mut rng)),
+                };
                 let n = encode(
                     &Envelope {
-                        seq,
+                        seq: s,
                         body: body.clone(),
                     },
                     &mut wire,
                 )
                 .expect("encodes");
-                planned = Some((seq, body, Plan::Checked));
+                last_checked = Some((s, body.clone()));
+                planned = Some((s, body, Plan::Checked));
                 wire[..n].to_vec()
             }
         };
+        if class != 5 {
+            last_checked = None;
+        }
         let pieces: Vec<&[u8]> = if model.piecewise() {
             bytes.split_inclusive(|&b| b == 0).collect()
         } else {
@@ -357,6 +380,7 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
                         }
                     },
                     Ok(payload) => {
+                        model.decoded(&payload);
                         let env = tether_protocol::decode_payload(&payload).ok();
                         match (&planned, env) {
                             (Some((ps, body, plan)), Some(env))
@@ -478,11 +502,12 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
         );
     }
     format!(
-        "{frames} units ({} sent hard on the previous one): {} random, {} corrupted ({} whole after all), {} oversize, \
+        "{frames} units ({} sent hard on the previous one, {} checked ones retried with their seq): {} random, {} corrupted ({} whole after all), {} oversize, \
          {} random payloads with a good CRC, {} refused, {} checked; {} replies checked ({} by seq only), {} bytes out; \
          Error replies predicted: bad CRC {}, undecodable {}, unknown {}, out of range {}, busy {}, too long {}; \
          empty frames {}; the longest wait for a piece's replies {longest} cycles ({:.1} ms); {counts}",
         tally.bursts,
+        tally.retried,
         tally.random,
         tally.corrupted,
         tally.corrupted_whole,
