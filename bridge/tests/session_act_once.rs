@@ -100,6 +100,9 @@ fn a_retried_act_steps_the_robot_once() {
     assert!(done >= ACTS * 95 / 100, "{done} of {ACTS}");
     // Replies were lost and the Acts retried, so repeats happened, and none acted twice (above).
     assert!(st.retries > 20, "{st:?}");
+    assert!(st.crc_errors + st.framing_errors > 0, "replies were damaged: {st:?}");
+    // One seq per request: every retry's reply is the request's, none late or twice (drops only).
+    assert_eq!((st.late_replies, st.duplicate_replies), (0, 0), "{st:?}");
     assert_eq!(st.mismatched_replies, 0, "{st:?}");
     assert_eq!(st.device_errors, 0, "{st:?}");
 }

@@ -1574,9 +1574,10 @@ fn it_starts_right_whatever_ram_holds_at_power_on() {
             !dev.pin(PortName::B, 4),
             "{pattern:#x}: marker low after reset"
         );
-        for high in [true, false, true] {
+        // Each Act its own seq: a repeated seq would be a retry, answered without acting.
+        for (seq, high) in [(2, true), (4, false), (5, true)] {
             assert!(matches!(
-                dev.request(2, Body::Act { action: 3 }),
+                dev.request(seq, Body::Act { action: 3 }),
                 Body::ActDone { .. }
             ));
             assert_eq!(
@@ -1606,4 +1607,37 @@ fn it_starts_right_whatever_ram_holds_at_power_on() {
         dev.run(90_000);
         assert_servo(&dev.pins, Pin::new(PortName::D, 0), 1_500);
     }
+}
+
+#[test]
+fn a_repeated_act_with_its_seq_is_answered_without_acting() {
+    // The wire's exactly-once rule (tether-protocol's message docs, "Retries"), in io_core.c.
+    let (mut dev, _) = Dev::booted();
+    let mut marker = dev.pin(PortName::B, 4);
+    let mut act = |dev: &mut Dev, seq: u8, toggles: bool, what: &str| {
+        let reply = dev.request(seq, Body::Act { action: 3 });
+        assert!(
+            matches!(reply, Body::ActDone { action: 3, .. }),
+            "{what}: {reply:?}"
+        );
+        let now = dev.pin(PortName::B, 4);
+        assert_eq!(now != marker, toggles, "{what}: the step marker");
+        marker = now;
+    };
+    act(&mut dev, 7, true, "first Act");
+    act(&mut dev, 7, false, "its retry");
+    act(&mut dev, 7, false, "a second retry");
+    act(&mut dev, 8, true, "the next Act");
+    assert!(matches!(
+        dev.request(9, Body::Ping { host_time_us: 1 }),
+        Body::Pong { .. }
+    ));
+    act(&mut dev, 8, true, "an Act with an old seq after a Ping");
+    expect_error(
+        dev.request(10, Body::Act { action: 4 }),
+        ErrorCode::OutOfRange,
+    );
+    act(&mut dev, 8, true, "after a refused Act");
+    act(&mut dev, 0, true, "seq 0");
+    act(&mut dev, 0, true, "seq 0 again: never remembered");
 }
