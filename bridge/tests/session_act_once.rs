@@ -95,7 +95,7 @@ fn a_retried_act_steps_the_robot_once() {
         }
         pos = seen;
     }
-    let st = s.stats().clone();
+    let st = *s.stats();
     println!("{done} Acts done, {lost} timed out; {st:?}");
     assert!(done >= ACTS * 95 / 100, "{done} of {ACTS}");
     // Replies were lost and the Acts retried, so repeats happened, and none acted twice (above).
