@@ -1641,3 +1641,44 @@ fn a_repeated_act_with_its_seq_is_answered_without_acting() {
     act(&mut dev, 0, true, "seq 0");
     act(&mut dev, 0, true, "seq 0 again: never remembered");
 }
+
+#[test]
+#[ignore = "firmware bug: device time loses 65,536 us at a time once servos are attached, detached and \
+            moved for ~38 s (first at request 1,410 of this seed); found by the robustness harness"]
+fn device_time_never_goes_back_while_servos_change() {
+    // The seeded mix that shows it: servos on port D attached, detached and moved, Pings between.
+    // Each Pong is compared with the emulated clock (1 us a cycle); the firmware's clock falls
+    // 65,536 us behind at a time (timer_us's third byte misses a carry or is written from elsewhere).
+    let (mut dev, _) = Dev::booted();
+    let mut rng = Rng::new(5);
+    let mut last = 0u32;
+    let mut seq = 1u8;
+    for i in 0..3_000 {
+        seq = seq.wrapping_add(1).max(1);
+        let pin = 24 + rng.below(3) as u8;
+        let body = match rng.below(5) {
+            0 => Body::SetPinMode {
+                pin,
+                mode: PinMode::Servo,
+            },
+            1 => Body::SetPinMode {
+                pin,
+                mode: PinMode::Output,
+            },
+            2 => Body::ServoWrite {
+                pin,
+                value: ServoValue::Micros(544 + rng.below(1_857) as u16),
+            },
+            _ => Body::Ping { host_time_us: 0 },
+        };
+        let (at, reply) = dev.request_at(seq, body);
+        if let Body::Pong { device_time_us, .. } = reply {
+            assert!(
+                device_time_us >= last,
+                "request {i}: device time {device_time_us} us after {last} us, at cycle {at}"
+            );
+            last = device_time_us;
+        }
+        dev.run(rng.below(30_000));
+    }
+}
