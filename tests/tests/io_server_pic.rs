@@ -1580,9 +1580,10 @@ fn it_starts_right_whatever_ram_holds_at_power_on() {
             !dev.pin(PortName::B, 4),
             "{pattern}: marker low after reset"
         );
-        for high in [true, false, true] {
+        // Each Act its own seq: a repeated seq would be a retry, answered without acting.
+        for (seq, high) in [(2, true), (4, false), (5, true)] {
             assert!(matches!(
-                dev.request(2, Body::Act { action: 3 }),
+                dev.request(seq, Body::Act { action: 3 }),
                 Body::ActDone { .. }
             ));
             assert_eq!(
@@ -1611,5 +1612,79 @@ fn it_starts_right_whatever_ram_holds_at_power_on() {
         dev.keep_pins = true;
         dev.run(90_000);
         assert_servo(&dev.pins, Pin::new(PortName::D, 0), 1_500);
+    }
+}
+
+#[test]
+fn a_repeated_act_with_its_seq_is_answered_without_acting() {
+    // The wire's exactly-once rule (tether-protocol's message docs, "Retries"), in io_core.c.
+    let (mut dev, _) = Dev::booted();
+    let mut marker = dev.pin(PortName::B, 4);
+    let mut act = |dev: &mut Dev, seq: u8, toggles: bool, what: &str| {
+        let reply = dev.request(seq, Body::Act { action: 3 });
+        assert!(
+            matches!(reply, Body::ActDone { action: 3, .. }),
+            "{what}: {reply:?}"
+        );
+        let now = dev.pin(PortName::B, 4);
+        assert_eq!(now != marker, toggles, "{what}: the step marker");
+        marker = now;
+    };
+    act(&mut dev, 7, true, "first Act");
+    act(&mut dev, 7, false, "its retry");
+    act(&mut dev, 7, false, "a second retry");
+    act(&mut dev, 8, true, "the next Act");
+    assert!(matches!(
+        dev.request(9, Body::Ping { host_time_us: 1 }),
+        Body::Pong { .. }
+    ));
+    act(&mut dev, 8, true, "an Act with an old seq after a Ping");
+    expect_error(
+        dev.request(10, Body::Act { action: 4 }),
+        ErrorCode::OutOfRange,
+    );
+    act(&mut dev, 8, true, "after a refused Act");
+    act(&mut dev, 0, true, "seq 0");
+    act(&mut dev, 0, true, "seq 0 again: never remembered");
+}
+
+#[test]
+#[ignore = "firmware bug: device time loses 65,536 us at a time once servos are attached, detached and \
+            moved for ~38 s (first at request 1,410 of this seed); found by the robustness harness"]
+fn device_time_never_goes_back_while_servos_change() {
+    // The seeded mix that shows it: servos on port D attached, detached and moved, Pings between.
+    // Each Pong is compared with the emulated clock (1 us a cycle); the firmware's clock falls
+    // 65,536 us behind at a time (timer_us's third byte misses a carry or is written from elsewhere).
+    let (mut dev, _) = Dev::booted();
+    let mut rng = Rng::new(5);
+    let mut last = 0u32;
+    let mut seq = 1u8;
+    for i in 0..3_000 {
+        seq = seq.wrapping_add(1).max(1);
+        let pin = 24 + rng.below(3) as u8;
+        let body = match rng.below(5) {
+            0 => Body::SetPinMode {
+                pin,
+                mode: PinMode::Servo,
+            },
+            1 => Body::SetPinMode {
+                pin,
+                mode: PinMode::Output,
+            },
+            2 => Body::ServoWrite {
+                pin,
+                value: ServoValue::Micros(544 + rng.below(1_857) as u16),
+            },
+            _ => Body::Ping { host_time_us: 0 },
+        };
+        let (at, reply) = dev.request_at(seq, body);
+        if let Body::Pong { device_time_us, .. } = reply {
+            assert!(
+                device_time_us >= last,
+                "request {i}: device time {device_time_us} us after {last} us, at cycle {at}"
+            );
+            last = device_time_us;
+        }
+        dev.run(rng.below(30_000));
     }
 }

@@ -15,9 +15,13 @@ use robust::{Wire, compact_q, io_server, quiet};
 robust_images! {
     io_server_alice: "atmega328p/io-server-alice.elf", Wire::IoServer(io_server::ALICE);
     io_server_qbert: "atmega328p/io-server-qbert.elf", Wire::IoServer(io_server::QBERT);
+    io_server_qbot: "atmega328p/io-server-qbot.elf", Wire::IoServer(io_server::QBOT);
+    io_server_qbot9: "atmega328p/io-server-qbot9.elf", Wire::IoServer(io_server::QBOT9);
     io_server_firmata: "atmega328p/io-server-firmata.elf", Wire::Firmata;
     crawler_q: "atmega328p/crawler-q.elf", Wire::CrawlerQ;
     compact_q_avr: "atmega328p/compact-q.elf", Wire::CompactQ(compact_q::AVR);
     compact_q_pic: "pic16f877/compact-q.hex", Wire::CompactQ(compact_q::PIC);
+    #[ignore = "firmware: the PIC io-server's clock falls 65,536 us behind now and then (io_server_pic.rs, device_time_never_goes_back_while_servos_change)"]
+    io_server_alice_pic: "pic16f877/io-server-alice.hex", Wire::IoServer(io_server::ALICE_PIC);
     float_q_ops_pic: "pic16f877/float-q-ops.hex", Wire::Quiet(quiet::FLOAT_Q_OPS);
 }

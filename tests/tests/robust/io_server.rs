@@ -6,13 +6,15 @@ use tether_emulator::rng::Rng;
 use tether_protocol::{Body, Envelope, ErrorCode, PinMode, ServoValue};
 
 use super::chip::Chip;
-use super::tether::{Expect, Host, Model, Tally, firmware_lib_decode};
+use super::tether::{Expect, Host, Model, Tally, firmware_lib_decode, index_of};
 
 /// What differs between io-server images.
 #[derive(Debug, Clone, Copy)]
 pub struct IoServerSpec {
-    /// The robot of the pin map (`alice`, `qbert`): qbert's Observation is its joint angles.
-    pub robot: &'static str,
+    /// The robot of the pin map: what Observe reports and what Act does.
+    pub robot: Robot,
+    /// Actions Act takes (ROBOT_ACTION_COUNT): the stream's bad actions start here.
+    pub actions: u8,
     /// The firmware's TETHER_STREAM_BUF.
     pub decoder_buf: usize,
     /// Cycles of one byte on the wire.
@@ -41,11 +43,42 @@ pub struct IoServerSpec {
     pub encoders: usize,
     /// Whether it keeps counters.h's counters and answers RewardStatsRead with them.
     pub counters: bool,
+    /// The C array that holds them (counters.h's `counters`, the PIC's `pic_counters`).
+    pub counters_symbol: &'static str,
+    /// Existing pins that take no digital mode (the USART's): the stream's bad pins, with those past
+    /// `pins`.
+    pub undigital_pins: &'static [u8],
+    /// Digital-only pins SetPinMode(Analog) is refused on.
+    pub unanalog_pins: &'static [u8],
+    /// Request variant indexes answered UnknownMessage before any field is read (the PIC's learner
+    /// commands; the ATmega reads them first, so a malformed one is Undecodable there).
+    pub unread: &'static [u64],
+    /// Whether the variant index is read as postcard reads a u32 (cq_wire.c's `cq_get_u32`: a fifth
+    /// varint byte above 0x0F is Undecodable), not as firmware/lib's any-value varint.
+    pub index_u32: bool,
+    /// Whether the host waits for each piece's replies (a slow link with a small receive ring).
+    pub piecewise: bool,
+}
+
+/// The robot of an io-server pin map (firmware/io-server/robots/*.h, robot.c's kinds).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Robot {
+    /// An H-bridge or wheel robot: Observation is the IR sensors' ADC readings.
+    Alice,
+    /// qbert's arm: Observation is its two joint angles, Act sets one to 60 or 120 degrees.
+    Qbert,
+    /// The quadruped (ROBOT_KIND_QUAD): Observation is 4 grid positions and the limit mask, Act moves
+    /// motor j by c = 3b - 2 positions for bit b of the action, clamped to 0..positions.
+    Quad {
+        /// Grid positions per motor (ROBOT_QUAD_POSITIONS).
+        positions: u8,
+    },
 }
 
 /// io-server-alice on the ATmega328P (117,647 baud: 10 bits of 136 cycles a byte).
 pub const ALICE: IoServerSpec = IoServerSpec {
-    robot: "alice",
+    robot: Robot::Alice,
+    actions: 4,
     decoder_buf: 64,
     byte_cycles: 1_360,
     volts: &[0.3, 1.1, 2.2, 2.9, 4.1, 4.9],
@@ -60,14 +93,73 @@ pub const ALICE: IoServerSpec = IoServerSpec {
     min_interval_ms: 10,
     encoders: 2,
     counters: true,
+    counters_symbol: "counters",
+    undigital_pins: &[0, 1],
+    unanalog_pins: &[2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13],
+    unread: &[],
+    index_u32: false,
+    piecewise: false,
+};
+
+/// io-server-alice on the PIC16F877 (firmware/io-server/pic_main.c, robots/alice_pic16f877.h):
+/// 19,231 baud (10 bits of 52 instruction cycles a byte), compact-q's 24-byte decoder (a longer frame
+/// is TooLong), pins 8 x port + bit (35), 5 ports, 2 servo slots, SamplingInterval from 40 ms.
+pub const ALICE_PIC: IoServerSpec = IoServerSpec {
+    robot: Robot::Alice,
+    actions: 4,
+    decoder_buf: 24,
+    byte_cycles: 520,
+    // AN0..AN4 (RA0-RA3, RA5); AN5..AN7 are RE0-RE2, digital until asked.
+    volts: &[0.3, 1.1, 2.2, 2.9, 4.1],
+    adc_full: 1024.0,
+    adc_channels: 8,
+    // Port D: none of Alice's pins.
+    servo_pins: &[24, 25, 26],
+    boot_servos: &[],
+    servo_slots: 2,
+    read_pin: 30,
+    pins: 35,
+    ports: 5,
+    min_interval_ms: 40,
+    encoders: 2,
+    counters: true,
+    counters_symbol: "pic_counters",
+    // RC6 / RC7, the USART's.
+    undigital_pins: &[22, 23],
+    // RA4, port B, ports C and D.
+    unanalog_pins: &[
+        4, 8, 9, 10, 11, 12, 16, 17, 18, 19, 20, 21, 24, 25, 26, 27, 28, 29, 30, 31,
+    ],
+    // LearnStart, QTableRead.
+    unread: &[25, 29],
+    index_u32: true,
+    piecewise: true,
 };
 
 /// io-server-qbert on the ATmega328P: its arms hold two servo slots from boot.
 pub const QBERT: IoServerSpec = IoServerSpec {
-    robot: "qbert",
+    robot: Robot::Qbert,
     boot_servos: &[9, 10],
     encoders: 1,
     ..ALICE
+};
+
+/// io-server-qbot on the ATmega328P (robots/qbot.h): four servos on D9..D12 from boot, so every
+/// slot is full and another pin's attach is Busy until the stream detaches one; step marker D13.
+pub const QBOT: IoServerSpec = IoServerSpec {
+    robot: Robot::Quad { positions: 5 },
+    actions: 16,
+    servo_pins: &[9, 10, 11, 12, 18, 19],
+    boot_servos: &[9, 10, 11, 12],
+    read_pin: 8,
+    encoders: 0,
+    ..ALICE
+};
+
+/// io-server-qbot9 (robots/qbot9.h): the quadruped with 9 grid positions.
+pub const QBOT9: IoServerSpec = IoServerSpec {
+    robot: Robot::Quad { positions: 9 },
+    ..QBOT
 };
 
 /// Counter indexes of counters.h past the six ErrorCodes.
@@ -82,10 +174,16 @@ pub struct IoServer {
     identity: Option<Body>,
     /// Pins with a servo attached, as the firmware's slots hold them.
     servos: Vec<u8>,
-    /// qbert's joint angles (shoulder, elbow), as its Observation reports them.
-    joints: [u16; 2],
+    /// The robot's Observation.sensors as the model follows them (qbert's joint angles; the quadruped's
+    /// positions and limit mask).
+    joints: Vec<u16>,
     last_device_us: u32,
     last_millis: u32,
+    /// The seq of the last request the firmware took when it was an Act that acted (io_core.c's
+    /// `act_seq`, the exactly-once rule): an Act with it next is answered without acting.
+    act_seq: Option<u8>,
+    /// Acts answered again without acting.
+    repeats: u64,
 }
 
 impl IoServer {
@@ -95,9 +193,19 @@ impl IoServer {
             spec,
             identity: None,
             servos: spec.boot_servos.to_vec(),
-            joints: [60, 60],
+            joints: match spec.robot {
+                Robot::Alice => Vec::new(),
+                Robot::Qbert => vec![60, 60],
+                // robot_init: every motor at (positions - 1) / 2, no limit.
+                Robot::Quad { positions } => {
+                    let mid = u16::from((positions - 1) / 2);
+                    vec![mid, mid, mid, mid, 0]
+                }
+            },
             last_device_us: 0,
             last_millis: 0,
+            act_seq: None,
+            repeats: 0,
         }
     }
 
@@ -118,8 +226,55 @@ impl IoServer {
                 value: ServoValue::Micros(544 + rng.below(1_857) as u16),
             },
             _ => Body::Act {
-                action: rng.below(4) as u8,
+                action: rng.below(u64::from(self.spec.actions)) as u8,
             },
+        }
+    }
+
+    /// What the firmware's request decoder makes of a good-CRC payload.
+    fn decode(&self, payload: &[u8]) -> Result<Envelope, (u8, ErrorCode)> {
+        let seq = payload.first().copied().unwrap_or(0);
+        let rest = payload.get(1..).unwrap_or_default();
+        let fifth_over =
+            rest.len() >= 5 && rest[..4].iter().all(|b| b & 0x80 != 0) && rest[4] > 0x0F;
+        if self.spec.index_u32 && fifth_over {
+            return Err((seq, ErrorCode::Undecodable));
+        }
+        match index_of(rest) {
+            Some(i) if self.spec.unread.contains(&i) => Err((seq, ErrorCode::UnknownMessage)),
+            _ => firmware_lib_decode(payload),
+        }
+    }
+
+    /// What an Act does to the robot's Observation (robot.c's robot_act).
+    fn act(&mut self, action: u8) {
+        match self.spec.robot {
+            Robot::Alice => {}
+            Robot::Qbert => {
+                let deg = if action % 2 == 0 { 120 } else { 60 };
+                self.joints[usize::from(action / 2)] = deg;
+            }
+            Robot::Quad { positions } => {
+                let top = u16::from(positions) - 1;
+                let mut mask = 0;
+                for j in 0..4 {
+                    let p = &mut self.joints[j];
+                    if action >> j & 1 == 1 {
+                        // Up one, or against the top end.
+                        if *p < top {
+                            *p += 1;
+                        } else {
+                            mask |= 1 << j;
+                        }
+                    } else if *p >= 2 {
+                        *p -= 2;
+                    } else {
+                        *p = 0;
+                        mask |= 1 << j;
+                    }
+                }
+                self.joints[4] = mask;
+            }
         }
     }
 }
@@ -157,7 +312,7 @@ impl Model for IoServer {
         self.spec.byte_cycles
     }
     fn piecewise(&self) -> bool {
-        false
+        self.spec.piecewise
     }
     fn prepare(&mut self, host: &mut Host, boot: &Envelope) {
         assert!(
@@ -176,8 +331,9 @@ impl Model for IoServer {
         let adc = u64::from(self.spec.adc_channels);
         let pins = self.spec.pins as u64;
         let bad_pin = |rng: &mut Rng| {
+            let usart = self.spec.undigital_pins;
             if rng.below(2) == 0 {
-                rng.below(2) as u8
+                usart[rng.below(usart.len() as u64) as usize]
             } else {
                 (pins + rng.below(256 - pins)) as u8
             }
@@ -230,10 +386,12 @@ impl Model for IoServer {
                 max_pulse_us: 1_000,
             },
             10 => Body::Act {
-                action: 4 + rng.below(252) as u8,
+                action: (u64::from(self.spec.actions)
+                    + rng.below(256 - u64::from(self.spec.actions))) as u8,
             },
             _ => Body::SetPinMode {
-                pin: 2 + rng.below(12) as u8,
+                pin: self.spec.unanalog_pins
+                    [rng.below(self.spec.unanalog_pins.len() as u64) as usize],
                 mode: PinMode::Analog,
             },
         };
@@ -293,14 +451,20 @@ impl Model for IoServer {
                     })
                 }
             }
-            Body::Act { action } if self.spec.robot == "qbert" => {
-                let deg = if action % 2 == 0 { 120 } else { 60 };
-                self.joints[usize::from(action / 2)] = deg;
+            // Exactly once: the retry of the Act just taken gets its ActDone again, no second step.
+            Body::Act { .. } if self.act_seq == Some(seq) => {
+                self.repeats += 1;
                 Expect::Reply(seq, body.clone())
             }
-            // qbert's joints as they are when the Observe is sent (an Act may follow before the reply is
-            // checked): the expectation carries them.
-            Body::Observe if self.spec.robot == "qbert" => Expect::Reply(
+            Body::Act { action } => {
+                self.act(action);
+                // Seq 0 is the firmware's "none".
+                self.act_seq = (seq != 0).then_some(seq);
+                Expect::Reply(seq, body.clone())
+            }
+            // The robot's joints as they are when the Observe is sent (an Act may follow before the
+            // reply is checked): the expectation carries them.
+            Body::Observe if self.spec.robot != Robot::Alice => Expect::Reply(
                 seq,
                 Body::Observation {
                     sensors: self.joints.iter().copied().collect(),
@@ -312,7 +476,7 @@ impl Model for IoServer {
         }
     }
     fn unplanned(&mut self, payload: &[u8]) -> Expect {
-        match firmware_lib_decode(payload) {
+        match self.decode(payload) {
             Err((seq, code)) => Expect::Exact(Envelope {
                 seq,
                 body: Body::Error { code },
@@ -326,10 +490,27 @@ impl Model for IoServer {
             Ok(env) => Expect::Any(env.seq),
         }
     }
+    fn retries(&self) -> bool {
+        true
+    }
+    fn decoded(&mut self, payload: &[u8]) {
+        match self.decode(payload) {
+            // A valid Act: on_checked applies the rule (random payloads never decode as one).
+            Ok(Envelope {
+                body: Body::Act { action },
+                ..
+            }) if action < self.spec.actions => {}
+            // Any other request the firmware takes (a refused Act too) forgets the Act.
+            Ok(_) => self.act_seq = None,
+            // Refused by the decoder: not a request, nothing forgotten.
+            Err(_) => {}
+        }
+    }
     fn changes_state(&self, payload: &[u8]) -> bool {
         // A request io-server takes, decoded whole: its effect (a pin mode, reports turned on) is not
         // followed by the model.
-        firmware_lib_decode(payload).is_ok_and(|env| !unknown_to_io_server(&env.body))
+        self.decode(payload)
+            .is_ok_and(|env| !unknown_to_io_server(&env.body))
     }
     fn indexes(&self) -> &[u8] {
         &[
@@ -348,7 +529,7 @@ impl Model for IoServer {
     }
     fn input_lost(&self, chip: &Chip) -> u64 {
         COUNTER_UART_LOSSES
-            .map(|i| u64::from(chip.c_u16("counters", i as u32).unwrap_or(0)))
+            .map(|i| u64::from(chip.c_u16(self.spec.counters_symbol, i as u32).unwrap_or(0)))
             .sum()
     }
     fn is_report(&mut self, _got: &Envelope) -> bool {
@@ -362,6 +543,14 @@ impl Model for IoServer {
         } else {
             "no error counters in this image".to_owned()
         };
+        assert!(
+            self.repeats > 0 || tally.checked < 1_000,
+            "no Act retried with its seq in the stream"
+        );
+        let counts = format!(
+            "{counts}; {} Acts retried with their seq, answered without acting",
+            self.repeats
+        );
         if let Some(boots) = host.chip.c_global("io_boots", 0) {
             assert_eq!(
                 boots, 1,
@@ -422,7 +611,8 @@ impl IoServer {
                 assert_eq!(h, host_time_us);
                 assert!(
                     device_time_us.wrapping_sub(self.last_device_us) < 1 << 31,
-                    "device time went back"
+                    "device time went back: {device_time_us} after {}",
+                    self.last_device_us
                 );
                 self.last_device_us = *device_time_us;
             }
@@ -450,7 +640,7 @@ impl IoServer {
                     millis,
                 },
             ) => {
-                assert_eq!(sensors, joints, "qbert's joints");
+                assert_eq!(sensors, joints, "the robot's joints");
                 assert!(*millis >= self.last_millis, "millis went back");
                 self.last_millis = *millis;
                 assert_eq!(encoders.len(), self.spec.encoders);
