@@ -70,6 +70,7 @@
 //! pick the runner (a [`kinds::Run`]) from it: `direct` ([`direct`]) and `on-device` ([`on_device`]:
 //! the MCU's own learner supervised over the protocol, budget and evaluation in emulated minutes).
 
+pub mod camera_env;
 pub mod checkpoint;
 pub mod config;
 pub mod curve;

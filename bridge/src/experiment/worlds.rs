@@ -1,6 +1,8 @@
 //! The worlds an experiment file can name in `[world] name = ...`: one line each in [`WORLDS`].
 
+use super::camera_env::{CameraEnv, CameraSetup};
 use super::registry::{WorldEntry, WorldSpec};
+use std::time::Duration;
 use serde::{Deserialize, Serialize};
 use tether_emulator::world::alice::{AliceEnv, MazeKind, compact_q_state};
 use tether_emulator::world::copy_task::CopyTask;
@@ -21,15 +23,68 @@ pub static WORLDS: &[WorldEntry] = &[
     WorldEntry::of::<AliceSpec>(),
     WorldEntry::of::<CrawlerSpec>(),
     WorldEntry::of::<EPuckSpec>(),
-    WorldEntry::of::<QbotConfig>(),
+    WorldEntry::of::<QbotSpec>(),
     WorldEntry::of::<super::qbot_wired::QbotWiredSpec>(),
 ];
 
-impl WorldSpec for QbotConfig {
+/// `qbot`: the Qbot world's own parameters, and where its reward comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QbotSpec {
+    /// The world.
+    #[serde(flatten)]
+    pub world: QbotConfig,
+    /// `world` (the exact displacement the world computes, default) or `camera` (the LED's displacement
+    /// as the camera pipeline measures it over iceoryx2).
+    #[serde(default = "world_reward")]
+    pub reward: String,
+    /// With `reward = "camera"`: the iceoryx2 service prefix (default: one unique to the run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera_prefix: Option<String>,
+    /// With `reward = "camera"`: start `tether-camera --sim` and `tether-reward` as child processes
+    /// (default true); false to use a pipeline started by hand (`tether camera --sim --service P`).
+    #[serde(default = "spawn_default")]
+    pub spawn_camera: bool,
+    /// With `reward = "camera"`: seconds to wait for one step's reward before the run fails.
+    #[serde(default = "camera_timeout_default")]
+    pub camera_timeout_s: f64,
+}
+
+fn world_reward() -> String {
+    "world".into()
+}
+fn spawn_default() -> bool {
+    true
+}
+fn camera_timeout_default() -> f64 {
+    crate::reward::source::DEFAULT_TIMEOUT.as_secs_f64()
+}
+
+/// Longest wait a file may ask for one step's camera reward, s.
+const MAX_CAMERA_TIMEOUT_S: f64 = 3600.0;
+
+impl WorldSpec for QbotSpec {
     const NAME: &'static str = "qbot";
-    const ABOUT: &'static str = "the Qbot quadruped of 002: 16 actions (4 bits, c = 3b - 2), positions = 5 | 9, observation = discrete | sensors, step_s, episode_steps, continuous, limit_penalty, reward_per_m, legs = symmetric | long-front-left, slip_noise, camera_lag_s";
+    const ABOUT: &'static str = "the Qbot quadruped of 002: 16 actions (4 bits, c = 3b - 2), positions = 5 | 9, observation = discrete | sensors, step_s, episode_steps, continuous, limit_penalty, reward_per_m, legs = symmetric | long-front-left, slip_noise, camera_lag_s; reward = world | camera (camera_prefix, spawn_camera, camera_timeout_s)";
     fn build(&self, seed: u64) -> Result<Box<dyn Env>, EnvError> {
-        Ok(Box::new(QbotEnv::new(*self, seed)?))
+        let env = QbotEnv::new(self.world, seed)?;
+        let bad = |reason: String| EnvError::BadConfig { env: "qbot", reason };
+        match self.reward.as_str() {
+            "world" => Ok(Box::new(env)),
+            "camera" => {
+                if !(self.camera_timeout_s.is_finite() && self.camera_timeout_s > 0.0 && self.camera_timeout_s <= MAX_CAMERA_TIMEOUT_S) {
+                    return Err(bad(format!("camera_timeout_s {}: use (0, {MAX_CAMERA_TIMEOUT_S}] s", self.camera_timeout_s)));
+                }
+                let setup = CameraSetup {
+                    prefix: self.camera_prefix.clone(),
+                    spawn: self.spawn_camera,
+                    timeout: Duration::from_secs_f64(self.camera_timeout_s),
+                    seed,
+                };
+                Ok(Box::new(CameraEnv::new(env, &setup)?))
+            }
+            other => Err(bad(format!("reward {other:?}: use world or camera"))),
+        }
     }
 }
 

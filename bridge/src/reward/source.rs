@@ -249,11 +249,6 @@ impl CameraReward {
     }
 
     fn classify(&self, led_missing: bool) -> StaleReason {
-        let cleanup = self.node.try_cleanup_dead_nodes();
-        eprintln!(
-            "DEBUG cleanup {cleanup:?} publishers {}",
-            self.inbox.publishers()
-        );
         if self.publishers() == 0 {
             StaleReason::PublisherGone
         } else if led_missing {

@@ -107,6 +107,15 @@ pub enum EnvError {
         /// What went wrong.
         reason: String,
     },
+    /// The reward source a world's reward comes from (the camera pipeline) gave none for a step: the run
+    /// stops rather than learn from a guessed reward.
+    #[error("{env}: no reward for the step: {reason}")]
+    Reward {
+        /// The world.
+        env: &'static str,
+        /// What the source said.
+        reason: String,
+    },
     /// A world configuration that cannot be built.
     #[error("{env}: {reason}")]
     BadConfig {
