@@ -45,6 +45,7 @@ fn camera_rewards_match_the_worlds_exact_displacement() {
     let mut camera = world(&exp, "camera", 3);
     let mut actions = Rng::new(11);
     let (mut sum_exact, mut sum_camera, mut worst) = (0.0, 0.0, 0.0_f64);
+    let mut measured = 0;
     for episode in 0..2 {
         assert_eq!(exact.reset(), camera.reset());
         for k in 0..COMPARED_STEPS / 2 {
@@ -62,6 +63,8 @@ fn camera_rewards_match_the_worlds_exact_displacement() {
                 c.reward,
                 e.reward
             );
+            // The camera measured it: a reward equal to the world's to the bit would be the world's own.
+            measured += usize::from(c.reward != e.reward);
             sum_exact += e.reward;
             sum_camera += c.reward;
         }
@@ -69,6 +72,10 @@ fn camera_rewards_match_the_worlds_exact_displacement() {
     eprintln!(
         "camera vs exact over {COMPARED_STEPS} steps: {sum_camera:.2} vs {sum_exact:.2} points, worst step {:.2} mm",
         worst * 1e3
+    );
+    assert!(
+        measured as u64 > COMPARED_STEPS / 2,
+        "only {measured} steps differ from the exact reward"
     );
     // The steps moved the robot: the comparison is not of zeros.
     assert!(sum_exact.abs() / per_m > 0.02, "{sum_exact}");
@@ -85,6 +92,8 @@ fn a_short_qlite_run_learns_from_the_camera() {
     assert!(run.learn(&mut Silent, None).unwrap());
     let summary = run.summary();
     assert_eq!(summary.episodes, 2, "{summary:?}");
+    assert_eq!(summary.steps, 60, "{summary:?}");
+    assert!(summary.train.mean_return.is_finite(), "{summary:?}");
 }
 
 #[test]
