@@ -78,6 +78,10 @@ pub struct CameraEnv {
     answers: Receiver<Result<f64, String>>,
     thread: Option<JoinHandle<()>>,
     children: Vec<Child>,
+    /// The reward and camera programs, until they are started.
+    programs: Option<(PathBuf, PathBuf)>,
+    seed: u64,
+    reward_config: RewardConfig,
     prefix: String,
     clock_ns: u64,
     step_ns: u64,
@@ -85,8 +89,8 @@ pub struct CameraEnv {
 }
 
 impl CameraEnv {
-    /// Wraps `inner` (whose `camera_lag_s` must be 0: the pipeline's lag is the real one) and connects
-    /// it to the pipeline `setup` describes, starting the processes if asked.
+    /// Wraps `inner` (whose `camera_lag_s` must be 0: the pipeline's lag is the real one) for the pipeline
+    /// `setup` describes; the processes (if asked) and the link start with the first step.
     pub fn new(inner: QbotEnv, setup: &CameraSetup) -> Result<Self, EnvError> {
         let env = inner.name();
         let config = *inner.config();
@@ -103,56 +107,78 @@ impl CameraEnv {
                 RUNS.fetch_add(1, Ordering::Relaxed)
             )
         });
-        let services = Services::new(&prefix).map_err(|e| EnvError::BadConfig {
+        // Checked now (a bad prefix or a missing program is a configuration error at load time); the
+        // processes and the link start with the first step, so checking a file starts nothing.
+        Services::new(&prefix).map_err(|e| EnvError::BadConfig {
             env,
             reason: e.to_string(),
         })?;
-        let mut children = Vec::new();
-        if setup.spawn {
-            let seed = setup.seed.to_string();
-            let reward = locate(REWARD_BIN)?;
-            let camera = locate(CAMERA_BIN)?;
-            children.push(start(
-                &reward,
-                &["--exit-with-parent", "--service", &prefix],
-            )?);
-            children.push(start(
-                &camera,
-                &[
-                    "--exit-with-parent",
-                    "--sim",
-                    "--service",
-                    &prefix,
-                    "--seed",
-                    &seed,
-                ],
-            )?);
-        }
-        let reward_config = RewardConfig {
-            stale_after: DEFAULT_STALE_AFTER.min(setup.timeout),
-            timeout: setup.timeout,
-            wait: WaitMode::Blocking,
+        let programs = if setup.spawn {
+            Some((locate(REWARD_BIN)?, locate(CAMERA_BIN)?))
+        } else {
+            None
         };
-        let (requests, inbox) = channel();
-        let (outbox, answers) = channel();
-        let thread = std::thread::Builder::new()
-            .name("camera-reward".into())
-            .spawn(move || serve(&services, reward_config, &inbox, &outbox))
-            .map_err(|e| EnvError::Reward {
-                env,
-                reason: format!("starting the camera link's thread: {e}"),
-            })?;
+        let (_, answers) = channel();
         Ok(Self {
             inner,
-            requests: Some(requests),
+            requests: None,
             answers,
-            thread: Some(thread),
-            children,
+            thread: None,
+            children: Vec::new(),
+            programs,
+            seed: setup.seed,
+            reward_config: RewardConfig {
+                stale_after: DEFAULT_STALE_AFTER.min(setup.timeout),
+                timeout: setup.timeout,
+                wait: WaitMode::Blocking,
+            },
             prefix,
             clock_ns: 0,
             step_ns: seconds_to_ns(config.step_s),
             need_baseline: true,
         })
+    }
+
+    /// Starts the processes (if asked) and the link thread, once.
+    fn connect(&mut self) -> Result<(), EnvError> {
+        let env = self.inner.name();
+        let services = Services::new(&self.prefix).map_err(|e| EnvError::Reward {
+            env,
+            reason: e.to_string(),
+        })?;
+        if let Some((reward, camera)) = self.programs.take() {
+            let prefix = self.prefix.as_str();
+            let seed = self.seed.to_string();
+            self.children.push(start(
+                &reward,
+                &["--exit-with-parent", "--service", prefix],
+            )?);
+            self.children.push(start(
+                &camera,
+                &[
+                    "--exit-with-parent",
+                    "--sim",
+                    "--service",
+                    prefix,
+                    "--seed",
+                    &seed,
+                ],
+            )?);
+        }
+        let (requests, inbox) = channel();
+        let (outbox, answers) = channel();
+        let config = self.reward_config;
+        let thread = std::thread::Builder::new()
+            .name("camera-reward".into())
+            .spawn(move || serve(&services, config, &inbox, &outbox))
+            .map_err(|e| EnvError::Reward {
+                env,
+                reason: format!("starting the camera link's thread: {e}"),
+            })?;
+        self.requests = Some(requests);
+        self.answers = answers;
+        self.thread = Some(thread);
+        Ok(())
     }
 
     /// The iceoryx2 service prefix the run's pipeline uses.
@@ -174,6 +200,9 @@ impl CameraEnv {
 
     /// The camera's displacement for the step just taken, in metres.
     fn ask(&mut self, request: Request) -> Result<f64, EnvError> {
+        if self.thread.is_none() {
+            self.connect()?;
+        }
         let env = self.inner.name();
         let gone = || EnvError::Reward {
             env,

@@ -118,3 +118,28 @@ fn no_reward_process_stops_the_run_with_a_clear_error() {
         "{text}"
     );
 }
+
+#[test]
+fn bad_reward_settings_are_refused_before_anything_starts() {
+    let build = |edits: &[(&str, &str)]| {
+        let mut text = CAMERA_TOML.to_owned();
+        for (from, to) in edits {
+            text = text.replace(from, to);
+        }
+        match load_str(&text, "bad") {
+            Ok(_) => panic!("{edits:?} was accepted"),
+            Err(err) => err.to_string(),
+        }
+    };
+    let text = build(&[("reward = \"camera\"", "reward = \"sonar\"")]);
+    assert!(text.contains("use world or camera"), "{text}");
+    let text = build(&[(
+        "reward = \"camera\"",
+        "reward = \"camera\"\ncamera_lag_s = 0.3",
+    )]);
+    assert!(text.contains("camera_lag_s must be 0"), "{text}");
+    let text = build(&[("camera_timeout_s = 60.0", "camera_timeout_s = -1.0")]);
+    assert!(text.contains("camera_timeout_s -1"), "{text}");
+    let text = build(&[("spawn_camera = true", "spawn_cameras = true")]);
+    assert!(text.contains("spawn_cameras"), "{text}");
+}
