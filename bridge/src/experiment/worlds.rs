@@ -36,20 +36,32 @@ pub struct QbotSpec {
     pub world: QbotConfig,
     /// `world` (the exact displacement the world computes, default) or `camera` (the LED's displacement
     /// as the camera pipeline measures it over iceoryx2).
-    #[serde(default = "world_reward")]
+    #[serde(default = "world_reward", skip_serializing_if = "is_world_reward")]
     pub reward: String,
     /// With `reward = "camera"`: the iceoryx2 service prefix (default: one unique to the run).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub camera_prefix: Option<String>,
     /// With `reward = "camera"`: start `tether-camera --sim` and `tether-reward` as child processes
     /// (default true); false to use a pipeline started by hand (`tether camera --sim --service P`).
-    #[serde(default = "spawn_default")]
+    #[serde(default = "spawn_default", skip_serializing_if = "is_spawn_default")]
     pub spawn_camera: bool,
     /// With `reward = "camera"`: seconds to wait for one step's reward before the run fails.
-    #[serde(default = "camera_timeout_default")]
+    #[serde(default = "camera_timeout_default", skip_serializing_if = "is_camera_timeout_default")]
     pub camera_timeout_s: f64,
 }
 
+// The camera keys are left out of a resolved table while they hold their defaults, so a qbot table
+// switched to `qbot-wired` (`--set world.name=qbot-wired`) carries no key that world does not know, and
+// the config.toml of a run with the world's reward is what it was before the camera keys existed.
+fn is_world_reward(reward: &str) -> bool {
+    reward == world_reward()
+}
+fn is_spawn_default(spawn: &bool) -> bool {
+    *spawn == spawn_default()
+}
+fn is_camera_timeout_default(timeout: &f64) -> bool {
+    *timeout == camera_timeout_default()
+}
 fn world_reward() -> String {
     "world".into()
 }
