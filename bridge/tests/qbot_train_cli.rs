@@ -2,8 +2,10 @@
 //! directory, learns a gait (Q-lite on 5 bins walks ~0.14 m a minute, 56 camera points), and a
 //! continuous run paused and resumed ends as an unbroken one.
 
+mod common;
+
+use common::{ok, tether};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 const QBOT: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -19,23 +21,7 @@ const DETERMINISTIC: [&str; 6] = [
     "summary.json",
 ];
 
-fn tether(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tether"))
-        .args(args)
-        .env("RUST_BACKTRACE", "0")
-        .output()
-        .expect("running tether")
-}
 
-fn ok(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "status {:?}, stderr {}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("tether-qbot-{}-{name}", std::process::id()));

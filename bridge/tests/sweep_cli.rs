@@ -2,8 +2,10 @@
 //! one thread or two, and shards that merge into exactly the unsharded table (and refuse to merge when
 //! a shard is missing or of another sweep).
 
+mod common;
+
+use common::{ok, tether};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 /// A small sweep of the default experiment: 2 x 2 points, 2 seeds, short runs.
 const GRID: [&str; 10] = [
@@ -19,23 +21,7 @@ const GRID: [&str; 10] = [
     "eval.episodes=100",
 ];
 
-fn tether(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tether"))
-        .args(args)
-        .env("RUST_BACKTRACE", "0")
-        .output()
-        .expect("running tether")
-}
 
-fn ok(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "status {:?}, stderr {}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout.clone()).unwrap()
-}
 
 /// The direct experiment these sweeps run.
 const LAKE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../experiments/frozen-lake-q.toml");

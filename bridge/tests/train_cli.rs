@@ -2,8 +2,11 @@
 //! reruns for a seed, a resumed run equal to an unbroken one (paused, and killed), errors that name the
 //! key, and the default experiment learning the slippery lake.
 
+mod common;
+
+use common::{ok, tether};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 
 /// Files every finished run directory holds.
 const RUN_FILES: [&str; 9] = [
@@ -41,23 +44,7 @@ const SHORT: [&str; 6] = [
 /// main job: see `the_default_runs_compact_q_on_the_emulated_pic`).
 const LAKE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../experiments/frozen-lake-q.toml");
 
-fn tether(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tether"))
-        .args(args)
-        .env("RUST_BACKTRACE", "0")
-        .output()
-        .expect("running tether")
-}
 
-fn ok(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "status {:?}, stderr {}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout.clone()).unwrap()
-}
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("tether-train-{}-{name}", std::process::id()));
