@@ -56,6 +56,10 @@ static void rx_reset(void)
     rx_crc_hi = (uint8_t)(CRC_INIT >> 8);
 }
 
+#ifndef CQ_WIRE_NO_INIT
+/* io-server's PIC16F877 build defines CQ_WIRE_NO_INIT: gplink keeps unreferenced functions, and these
+ * words do not fit beside it (it is 12 words short with them; its own init and the decoder's resync on
+ * the first 0x00 cover a garbage start, tests/tests/io_server_pic.rs). */
 void cq_wire_init(void)
 {
     rx_reset();
@@ -65,6 +69,7 @@ void cq_wire_init(void)
     cq_rd_bad = 0u;
     cq_v32 = 0u;
 }
+#endif
 
 /* Stores a decoded byte; 0 if the buffer is full (the frame is then dropped). */
 static uint8_t rx_store(uint8_t b)
