@@ -453,3 +453,42 @@ fn fill_ram_sets_every_general_purpose_byte() {
     pic.reset();
     assert_eq!(pic.register(0x20), 0, "a power cycle clears it again");
 }
+
+#[test]
+fn a_compare_match_in_the_same_cycle_as_a_tmr2_match_is_not_lost() {
+    // PR2 = 99 (TMR2 resets every 100 cycles from its first at 111), CCPR1 = 102 with the special event
+    // trigger and TMR1 started at cycle 9: the first match falls on 111 too, the later ones every 102
+    // cycles. Once, TMR2's event rescheduled the match still due in its cycle a whole roll-over on.
+    let words = [
+        bsf(STATUS, RP0),
+        movlw(99),
+        movwf(0x92),
+        bcf(STATUS, RP0),
+        movlw(102),
+        movwf(0x15),
+        movlw(0x0B),
+        movwf(0x17),
+        movlw(0x01),
+        movwf(0x10),
+        movlw(0x04),
+        movwf(0x12),
+        goto(12),
+    ];
+    let mut b = board(&words, CONFIG_WDT_OFF);
+    const PIR1: u16 = 0x0C;
+    const CCP1IF: u8 = 1 << 2;
+    const TMR2IF: u8 = 1 << 1;
+    let mut first = [None, None];
+    for cycle in 1..=400 {
+        b.run_until(cycle).unwrap();
+        let pir1 = b.register(PIR1);
+        for (k, flag) in [CCP1IF, TMR2IF].into_iter().enumerate() {
+            if pir1 & flag != 0 && first[k].is_none() {
+                first[k] = Some(b.cycles());
+            }
+        }
+    }
+    assert_eq!(first[0], first[1], "the first compare match and TMR2 match share a cycle");
+    assert!(first[0].is_some(), "CCP1 matched");
+    assert!(tmr1(&b) < 102, "TMR1 restarts at each match, it never runs past CCPR1: {}", tmr1(&b));
+}

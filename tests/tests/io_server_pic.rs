@@ -1649,12 +1649,11 @@ fn a_repeated_act_with_its_seq_is_answered_without_acting() {
 }
 
 #[test]
-#[ignore = "firmware bug: device time loses 65,536 us at a time once servos are attached, detached and \
-            moved for ~38 s (first at request 1,410 of this seed); found by the robustness harness"]
 fn device_time_never_goes_back_while_servos_change() {
     // The seeded mix that shows it: servos on port D attached, detached and moved, Pings between.
-    // Each Pong is compared with the emulated clock (1 us a cycle); the firmware's clock falls
-    // 65,536 us behind at a time (timer_us's third byte misses a carry or is written from elsewhere).
+    // Each Pong is compared with the one before. It once fell 65,536 us behind at request 1,410: the
+    // emulator missed CCP1's compare match when TMR2 (the RC1 PWM's period) matched in the same
+    // cycle, so TMR1 ran a whole roll-over past it (emulator/src/pic14/io.rs reschedule_timers12).
     let (mut dev, _) = Dev::booted();
     let mut rng = Rng::new(5);
     let mut last = 0u32;

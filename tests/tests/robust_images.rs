@@ -21,7 +21,6 @@ robust_images! {
     crawler_q: "atmega328p/crawler-q.elf", Wire::CrawlerQ;
     compact_q_avr: "atmega328p/compact-q.elf", Wire::CompactQ(compact_q::AVR);
     compact_q_pic: "pic16f877/compact-q.hex", Wire::CompactQ(compact_q::PIC);
-    #[ignore = "firmware: the PIC io-server's clock falls 65,536 us behind now and then (io_server_pic.rs, device_time_never_goes_back_while_servos_change)"]
     io_server_alice_pic: "pic16f877/io-server-alice.hex", Wire::IoServer(io_server::ALICE_PIC);
     float_q_ops_pic: "pic16f877/float-q-ops.hex", Wire::Quiet(quiet::FLOAT_Q_OPS);
 }

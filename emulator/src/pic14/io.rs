@@ -471,14 +471,17 @@ impl Io {
         self.reschedule_timers12(cycle);
     }
 
-    /// TMR1 and TMR2 stop in SLEEP with the instruction clock.
+    /// Re-arms TMR1's roll-over, TMR2's match and the compare matches at `now` (TMR1 and TMR2 stop in
+    /// SLEEP with the instruction clock). An event handler passes its own cycle: a compare match due at
+    /// that same cycle and not served yet keeps it (passing the cycle after would push it a whole
+    /// TMR1 period on, 65,536 counts, as it once did when TMR2 matched in the same cycle).
     fn reschedule_timers12(&mut self, now: u64) {
         let (t1, t2) = if self.asleep { (None, None) } else { (self.timer1.next_overflow(), self.timer2.next_match()) };
         self.sched.set(SLOT_TMR1, t1);
         self.sched.set(SLOT_TMR2, t2);
         for (i, slot) in [(0, SLOT_CMP1), (1, SLOT_CMP2)] {
             let due = match self.ccp[i].compare_mode() {
-                Some(_) if !self.asleep => self.timer1.next_match(self.ccp[i].ccpr(), now),
+                Some(_) if !self.asleep => self.timer1.next_match(self.ccp[i].ccpr(), self.ccp[i].match_after(now)),
                 _ => None,
             };
             self.sched.set(slot, due);
@@ -488,6 +491,7 @@ impl Io {
 
     /// A compare match of CCP `i` at `at`.
     fn compare_match(&mut self, i: usize, at: u64) {
+        self.ccp[i].last_match = Some(at);
         let pin = if i == 0 { CCP1_PIN } else { CCP2_PIN };
         if i == 0 {
             self.pir1 |= pir1::CCP1IF;
@@ -507,7 +511,7 @@ impl Io {
             }
             _ => {}
         }
-        self.reschedule_timers12(at + 1);
+        self.reschedule_timers12(at);
     }
 
     fn reschedule_watchdog(&mut self) {
@@ -547,7 +551,7 @@ impl Io {
                 SLOT_TMR1 => {
                     self.pir1 |= pir1::TMR1IF;
                     self.timer1.overflowed(at);
-                    self.reschedule_timers12(at + 1);
+                    self.reschedule_timers12(at);
                 }
                 SLOT_CMP1 => self.compare_match(0, at),
                 SLOT_CMP2 => self.compare_match(1, at),
@@ -556,7 +560,7 @@ impl Io {
                         self.pir1 |= pir1::TMR2IF;
                     }
                     self.pwm_period_start(at);
-                    self.reschedule_timers12(at + 1);
+                    self.reschedule_timers12(at);
                 }
                 SLOT_CCP1 => self.set_ccp_pin(CCP1_PIN, false, at),
                 SLOT_CCP2 => self.set_ccp_pin(CCP2_PIN, false, at),

@@ -10,7 +10,7 @@ use tether_emulator::image::pic14::{parse_hex, parse_listing_symbols};
 use tether_emulator::pic14::{Pic16f877, RunStop};
 
 /// The corpus programs (each `NAME.asm` with its `.hex`, `.cod`, `.lst` and `.expect`).
-pub const PROGRAMS: &[&str] = &["arith", "jumptable", "indirect", "qlearn", "tmr0int", "eeprom", "usart", "timers", "adc", "pwm", "compare", "capture", "pgmread"];
+pub const PROGRAMS: &[&str] = &["arith", "jumptable", "indirect", "qlearn", "tmr0int", "eeprom", "usart", "timers", "adc", "pwm", "compare", "capture", "pgmread", "cmptmr2"];
 
 /// Programs where gpsim departs from the datasheet, what differs, and the datasheet's words. For these
 /// the compared state leaves the cycle count out (everything else must still agree), and the golden

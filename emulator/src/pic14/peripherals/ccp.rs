@@ -44,6 +44,9 @@ pub struct Ccp {
     pub ccprh: u8,
     /// The capture prescaler's edge counter (4 bits).
     pub prescaler: u8,
+    /// The cycle of the last compare match: the next one comes after it, even when another event of
+    /// the same cycle reschedules the matches before this one's is served.
+    pub last_match: Option<u64>,
 }
 
 /// Capture on every falling edge.
@@ -107,6 +110,15 @@ impl Ccp {
     /// CCPRxH:CCPRxL.
     pub fn ccpr(&self) -> u16 {
         u16::from_le_bytes([self.ccprl, self.ccprh])
+    }
+
+    /// The first cycle the next compare match may fall on, rescheduling at `now`: `now`, or the cycle
+    /// after the last match when that was `now` (a match fires once a count, not again at once).
+    pub fn match_after(&self, now: u64) -> u64 {
+        match self.last_match {
+            Some(last) if last >= now => last + 1,
+            _ => now,
+        }
     }
 
     /// The CCP drives its pin (PWM, or compare with a pin action).
