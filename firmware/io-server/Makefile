@@ -17,6 +17,9 @@
 
 ROBOT  ?= alice
 ROBOTS  = alice qbert qbot qbot9
+# Per-robot compile flags: Qbert's trailing wheel has a two-channel encoder
+# (A on D2, B on D3, as crawler-q reads it), so it counts backwards too.
+ROBOT_CFLAGS_qbert = -DENCODER_QUADRATURE
 
 AVR_CC      ?= avr-gcc
 AVR_OBJCOPY ?= avr-objcopy
@@ -52,7 +55,7 @@ images:
 $(ABS_IMAGES)/io-server-$(ROBOT).elf: $(SRC) $(LIB_SRC) $(HDR) Makefile
 	mkdir -p $(ABS_BUILD)/$(ROBOT) $(ABS_IMAGES)
 	for f in $(SRC) $(LIB_SRC); do \
-	  $(AVR_CC) $(CFLAGS) -DROBOT_HEADER='"robots/$(ROBOT).h"' -c $$f \
+	  $(AVR_CC) $(CFLAGS) $(ROBOT_CFLAGS_$(ROBOT)) -DROBOT_HEADER='"robots/$(ROBOT).h"' -c $$f \
 	    -o $(ABS_BUILD)/$(ROBOT)/$$(basename $$f .c).o || exit 1; \
 	done
 	cd $(ABS_BUILD)/$(ROBOT) && $(AVR_CC) $(LDFLAGS) \

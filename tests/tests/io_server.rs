@@ -220,6 +220,34 @@ fn qbert_arm_servos_follow_act() {
     assert_eq!(encoders.as_slice(), &[0]);
 }
 
+/// Drives Qbert's quadrature encoder (A on D2, B on D3) through `cycles` whole cycles of its four
+/// states from both high (the pull-ups' idle), forward (A leads B) or backward.
+fn quadrature(dev: &mut Dev, cycles: u32, forward: bool) {
+    let states: [(bool, bool); 4] = if forward {
+        [(false, true), (false, false), (true, false), (true, true)]
+    } else {
+        [(true, false), (false, false), (false, true), (true, true)]
+    };
+    for _ in 0..cycles {
+        for (a, b) in states {
+            dev.board.set_pin(Port::D, 3, b).expect("pin");
+            dev.board.set_pin(Port::D, 2, a).expect("pin");
+            dev.run(800);
+        }
+    }
+}
+
+#[test]
+fn qbert_encoder_counts_both_ways_from_its_two_channels() {
+    let (mut dev, _) = Dev::booted("qbert");
+    quadrature(&mut dev, 10, true);
+    let Body::Observation { encoders, .. } = dev.request(1, Body::Observe) else { panic!() };
+    assert_eq!(encoders.as_slice(), &[20], "two counts (A's edges) a cycle forward");
+    quadrature(&mut dev, 14, false);
+    let Body::Observation { encoders, .. } = dev.request(2, Body::Observe) else { panic!() };
+    assert_eq!(encoders.as_slice(), &[-8], "and back past where it began");
+}
+
 fn toggle(dev: &mut Dev, port: Port, bit: u8, times: u32) {
     let mut level = dev.board.pin_level(port, bit).expect("pin");
     for _ in 0..times {

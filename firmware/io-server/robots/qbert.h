@@ -19,8 +19,9 @@
 #define ROBOT_SENSOR_COUNT 0u
 #define ROBOT_SENSOR_CHANNELS {0u}
 
-/** One wheel encoder on INT0 (PD2, D2); its channel B, which crawler-q's
- *  quadrature count reads (io-server counts A alone), on D3 (PD3). */
+/** One quadrature wheel encoder: channel A on INT0 (PD2, D2), B on D3 (PD3);
+ *  each change of A counts +1 forward, -1 backward (both builds, io-server
+ *  and crawler-q, compile encoder.c with ENCODER_QUADRATURE). */
 #define ROBOT_ENCODER_COUNT 1u
 #define ROBOT_ENCODER_B_PIN 3u
 
