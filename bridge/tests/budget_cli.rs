@@ -371,3 +371,21 @@ fn pic16f877_image_report_with_the_hardware_stack() {
     let bad_symbol = budget(&["--mcu", "pic16f877", hex, "--run", "--until-symbol", "done"]);
     assert!(stderr(&bad_symbol).contains("no label named done (C functions are `_name`)"), "{}", stderr(&bad_symbol));
 }
+
+/// Without --mcu the MCU comes from the image: a gplink HEX (it sets the PIC's configuration word) is
+/// the PIC16F877's, an ELF or avr-gcc HEX the ATmega328P's; a --mcu that does not fit it is refused.
+#[test]
+fn the_mcu_is_read_from_the_image_and_a_wrong_one_refused() {
+    let images = Path::new(env!("CARGO_MANIFEST_DIR")).join("../firmware/images");
+    let pic = images.join("pic16f877/io-server-alice.hex");
+    let avr = images.join("atmega328p/io-server-alice.hex");
+    let (pic, avr) = (pic.to_str().unwrap(), avr.to_str().unwrap());
+    assert!(ok(&budget(&[pic])).starts_with("Program uses "), "a PIC image is read as one");
+    assert!(ok(&budget(&[avr])).starts_with("Sketch uses "), "an AVR image is read as one");
+    let wrong = budget(&["--mcu", "atmega328p", pic]);
+    assert_ne!(wrong.status.code(), Some(0));
+    assert!(stderr(&wrong).contains("--mcu atmega328p does not fit the image"), "{}", stderr(&wrong));
+    assert!(stderr(&wrong).contains("looks like an image for the PIC16F877"), "{}", stderr(&wrong));
+    let wrong = budget(&["--mcu", "pic16f877", avr]);
+    assert!(stderr(&wrong).contains("--mcu pic16f877 does not fit the image"), "{}", stderr(&wrong));
+}

@@ -4,6 +4,7 @@ use anyhow::{Context, Result, bail};
 use std::io::Write;
 use std::path::PathBuf;
 use tether_emulator::budget::runtime::{self, RunConfig, StepMark};
+use tether_emulator::board::McuKind;
 use tether_emulator::budget::{Mcu, Overage, Percent, Resource, StaticReport};
 use tether_emulator::image::{AddressSpace, Image, MemoryLimits};
 
@@ -35,7 +36,8 @@ pub const EXIT_OVER_BUDGET: i32 = 3;
 /// sections: .text (code and PROGMEM tables), .data, .bss, .eeprom. An Intel HEX file carries no
 /// sections: only flash is reported, and the report says why; use the ELF file.
 ///
-/// PIC16F877 (--mcu pic16f877, a gplink HEX with its .map beside it, as sdcc + gputils write them):
+/// PIC16F877 (a gplink HEX with its .map beside it, as sdcc + gputils write them; known from the
+/// configuration word it sets, or say --mcu pic16f877):
 ///
 ///     Program uses 5,737 words (70%) of program memory. Maximum is 8,192 words.
 ///     Data uses 282 bytes (76%) of RAM, leaving 86 bytes. Maximum is 368 bytes.
@@ -89,9 +91,11 @@ pub struct Cmd {
     #[arg(value_name = "IMAGE", required = true)]
     image: Option<PathBuf>,
     /// The microcontroller the image is for: atmega328p (ELF or HEX) or pic16f877 (gplink HEX, with the
-    /// .map beside it for RAM and sections).
-    #[arg(long, default_value = "atmega328p")]
-    mcu: String,
+    /// .map beside it for RAM and sections). Default: read from the image (an ELF, or a HEX with
+    /// avr-gcc's reset jump, is the ATmega328P's; a HEX setting the PIC's configuration word the
+    /// PIC16F877's); given, an image for the other MCU is refused.
+    #[arg(long, value_name = "MCU")]
+    mcu: Option<String>,
     /// How many of the largest symbols to list.
     #[arg(long, default_value_t = 10, value_name = "N")]
     top: usize,
@@ -159,9 +163,7 @@ impl Cmd {
             return sub.run();
         }
         let Some(path) = &self.image else { bail!("give an IMAGE (or `tether budget plan ...`)") };
-        let Some(mcu) = Mcu::from_name(&self.mcu) else {
-            bail!("unknown --mcu {}: use atmega328p or pic16f877", self.mcu)
-        };
+        let mcu = self.image_mcu(path)?;
         if mcu == Mcu::Pic16f877 {
             return pic::run(&self, path);
         }
@@ -193,6 +195,25 @@ impl Cmd {
             std::process::exit(EXIT_OVER_BUDGET);
         }
         Ok(())
+    }
+
+    /// The MCU of --mcu, checked against the image, or the one the image was built for.
+    fn image_mcu(&self, path: &std::path::Path) -> Result<Mcu> {
+        let kind = match &self.mcu {
+            None => tether_bridge::link::image_mcu(path),
+            Some(name) => {
+                let kind = match Mcu::from_name(name) {
+                    Some(Mcu::Pic16f877) => McuKind::Pic16f877,
+                    Some(_) => McuKind::Atmega328p,
+                    None => bail!("unknown --mcu {name}: use atmega328p or pic16f877"),
+                };
+                tether_bridge::link::check_image_for(kind, path).with_context(|| {
+                    format!("--mcu {name} does not fit the image (leave --mcu out: it is read from the image)")
+                })?;
+                kind
+            }
+        };
+        Ok(if kind == McuKind::Pic16f877 { Mcu::Pic16f877 } else { Mcu::Atmega328p })
     }
 
     fn run_image(&self, path: &std::path::Path, report: &StaticReport) -> Result<runtime::RunReport> {

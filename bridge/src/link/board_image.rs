@@ -92,6 +92,30 @@ pub fn load_pic(path: &Path) -> Result<Pic16f877, LinkError> {
     Ok(board)
 }
 
+/// The MCU an image was built for, from its contents: an ELF (avr-gcc) or an Intel HEX with avr-gcc's
+/// reset jump is the ATmega328P's, an Intel HEX that sets the PIC configuration word and starts with
+/// anything else is the PIC16F877's (what [`load_board`] checks). A file that cannot be read or parsed
+/// is taken as the ATmega328P's, whose loader then says what is wrong with it.
+pub fn image_mcu(path: &Path) -> McuKind {
+    if check_not_pic_hex(path).is_err() {
+        McuKind::Pic16f877
+    } else {
+        McuKind::Atmega328p
+    }
+}
+
+/// Refuses an image built for the other MCU than `mcu` (the check [`load_board`] makes), for tools
+/// that read an image without loading a board.
+pub fn check_image_for(mcu: McuKind, path: &Path) -> Result<(), LinkError> {
+    match mcu {
+        McuKind::Pic16f877 => load_pic(path).map(|_| ()),
+        _ => {
+            check_elf_machine(path)?;
+            check_not_pic_hex(path)
+        }
+    }
+}
+
 /// Refuses an Intel HEX from gplink: one that parses as a PIC image with a configuration word and whose
 /// first word is not the jump avr-gcc puts at the reset vector.
 fn check_not_pic_hex(path: &Path) -> Result<(), LinkError> {

@@ -21,7 +21,7 @@ mod spec;
 mod tty;
 mod usb_ids;
 
-pub use board_image::{load_avr, load_board, load_pic};
+pub use board_image::{check_image_for, image_mcu, load_avr, load_board, load_pic};
 pub use emulated::EmulatedLink;
 pub use error::LinkError;
 pub use fault::{FaultConfig, FaultCounts, FaultyLink, Unplug};
