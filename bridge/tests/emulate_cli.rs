@@ -127,8 +127,9 @@ fn errors_are_clear() {
     let elf = corpus("elf/crc-Os.elf");
     let pic = tether(&["--mcu", "pic16f877", "--image", elf.to_str().unwrap()]);
     assert!(!pic.status.success());
-    // An AVR ELF is no PIC16F877 HEX file: the loader says so.
-    assert!(String::from_utf8_lossy(&pic.stderr).contains("loading"), "{}", String::from_utf8_lossy(&pic.stderr));
+    // An AVR ELF is no PIC16F877 HEX file: the check of --mcu against the image says so.
+    let err = String::from_utf8_lossy(&pic.stderr);
+    assert!(err.contains("--mcu pic16f877 does not fit the image") && err.contains("is an ELF"), "{err}");
     let missing = tether(&["--image", "/nonexistent.elf"]);
     assert!(!missing.status.success());
     assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent.elf"));
@@ -386,4 +387,16 @@ fn pic16f877_ram_fill_changes_ram_not_the_programs_output() {
     let bad = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--ram-fill", "0x1FF"]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("want zero, a byte"));
+}
+
+/// Without --mcu the MCU comes from the image: gpasm's HEX sets the PIC's configuration word.
+#[test]
+fn the_mcu_is_read_from_the_image() {
+    let hex = Path::new(env!("CARGO_MANIFEST_DIR")).join("../emulator/tests/pic_corpus/usart.hex");
+    let out = tether(&["--image", hex.to_str().unwrap(), "--until-symbol", "done"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.stdout, b"Hi PIC\r\n");
+    let wrong = tether(&["--mcu", "atmega328p", "--image", hex.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&wrong.stderr);
+    assert!(err.contains("--mcu atmega328p does not fit the image") && err.contains("PIC16F877"), "{err}");
 }

@@ -4,6 +4,7 @@ use std::io::{Read, Write};
 use std::path::PathBuf;
 use std::time::Instant;
 use tether_emulator::avr::{Atmega328p, RunStop};
+use tether_emulator::board::McuKind;
 use tether_emulator::EmuError;
 use tether_emulator::image::{AddressSpace, Image, MemoryLimits};
 use tether_emulator::power_on_ram::PowerOnRam;
@@ -25,9 +26,11 @@ mod wired;
 #[derive(Debug, clap::Args)]
 pub struct Cmd {
     /// The microcontroller: atmega328p, or pic16f877 (Intel HEX from gpasm / gplink; --until-symbol reads
-    /// the gpasm listing, the gplink map or gpsim's .cod file beside the image).
-    #[arg(long, default_value = "atmega328p")]
-    mcu: String,
+    /// the gpasm listing, the gplink map or gpsim's .cod file beside the image). Default: read from the
+    /// image (a HEX that sets the PIC's configuration word is the PIC16F877's); given, an image for the
+    /// other MCU is refused.
+    #[arg(long, value_name = "MCU")]
+    mcu: Option<String>,
     /// The firmware image: an ELF file from avr-gcc (symbols kept) or Intel HEX.
     #[arg(long)]
     image: PathBuf,
@@ -111,10 +114,19 @@ const CHUNK_CYCLES: u64 = 16_000;
 impl Cmd {
     /// Run it.
     pub fn run(self) -> Result<()> {
-        match self.mcu.as_str() {
-            "atmega328p" => {}
-            "pic16f877" => return pic::run(&self),
-            other => bail!("unknown --mcu {other}: use atmega328p or pic16f877"),
+        let mcu = match self.mcu.as_deref() {
+            None => tether_bridge::link::image_mcu(&self.image),
+            Some("atmega328p") => McuKind::Atmega328p,
+            Some("pic16f877") => McuKind::Pic16f877,
+            Some(other) => bail!("unknown --mcu {other}: use atmega328p or pic16f877"),
+        };
+        if let Some(name) = &self.mcu {
+            tether_bridge::link::check_image_for(mcu, &self.image).with_context(|| {
+                format!("--mcu {name} does not fit the image (leave --mcu out: it is read from the image)")
+            })?;
+        }
+        if mcu == McuKind::Pic16f877 {
+            return pic::run(&self);
         }
         let limits = MemoryLimits::ATMEGA328P;
         let image = Image::load(&self.image, limits)
