@@ -18,6 +18,7 @@
 //! * PRNG: xorshift16 with shifts (7, 9, 8): `x ^= x << 7; x ^= x >> 9; x ^= x << 8` in 16 bits (period
 //!   65,535). A 32-bit seed `s` gives `x = (s ^ (s >> 16)) & 0xFFFF`, or 0xACE1 if that is 0.
 
+use crate::learn::saved;
 use super::{LearnError, Learner, QTable, Transition, check_bounds};
 use serde::{Deserialize, Serialize};
 use tether_protocol::LearnParams;
@@ -353,20 +354,11 @@ impl Learner for CompactQ {
             cells: self.cells.clone(),
             rng: self.rng.state(),
         };
-        serde_json::to_value(saved).map_err(|e| LearnError::BadSave {
-            learner: NAME,
-            reason: e.to_string(),
-        })
+        saved::encode(NAME, &saved)
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError> {
-        let bad = |reason: String| LearnError::BadSave {
-            learner: NAME,
-            reason,
-        };
-        let s: Saved = serde_json::from_value(saved.clone()).map_err(|e| bad(e.to_string()))?;
-        if s.learner != NAME {
-            return Err(bad(format!("it was saved by {:?}", s.learner)));
-        }
+        let bad = saved::bad_save(NAME);
+        let s: Saved = saved::decode(NAME, saved)?;
         if (s.states, s.actions) != self.shape() || s.cells.len() != s.states * s.actions {
             return Err(bad(format!(
                 "its table is {} x {} ({} cells), this learner's is {} x {}",

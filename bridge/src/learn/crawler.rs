@@ -8,6 +8,7 @@
 //! paper's "harsh punishment ... to discourage repeated actions". With the defaults, alpha 1/2 and gamma
 //! 3/4, this is what `crawler-q` computes on the device in integers.
 
+use crate::learn::saved;
 use super::{LearnError, Learner, QTable, Rng, Transition, check_bounds};
 use serde::{Deserialize, Serialize};
 
@@ -215,14 +216,11 @@ impl Learner for CrawlerLearner {
             last_action: self.last_action,
             penalties: self.penalties,
         };
-        serde_json::to_value(saved).map_err(|e| LearnError::BadSave { learner: NAME, reason: e.to_string() })
+        saved::encode(NAME, &saved)
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError> {
-        let bad = |reason: String| LearnError::BadSave { learner: NAME, reason };
-        let s: Saved = serde_json::from_value(saved.clone()).map_err(|e| bad(e.to_string()))?;
-        if s.learner != NAME {
-            return Err(bad(format!("it was saved by {:?}", s.learner)));
-        }
+        let bad = saved::bad_save(NAME);
+        let s: Saved = saved::decode(NAME, saved)?;
         if (s.table.states, s.table.actions) != self.shape() || s.table.values.len() != s.table.states * s.table.actions
         {
             return Err(bad(format!(

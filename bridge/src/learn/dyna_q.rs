@@ -9,6 +9,7 @@
 //! constraint), ties broken at random. [`Learner::table`] is the dense table for `history = 0`, and the
 //! projection on the most recent state (mean over visited sequences ending in it) otherwise.
 
+use crate::learn::saved;
 use super::pas::model::{Outcome, SavedExperience, WorldModel};
 use super::pas::sequence::{MAX_DEPTH, MAX_SYMBOL, Sequence, current};
 use super::{LearnError, Learner, QTable, Rng, Schedule, Transition, check_bounds};
@@ -289,20 +290,11 @@ impl Learner for DynaQ {
             rng: self.rng.state(),
             steps: self.steps,
         };
-        serde_json::to_value(saved).map_err(|e| LearnError::BadSave {
-            learner: NAME,
-            reason: e.to_string(),
-        })
+        saved::encode(NAME, &saved)
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError> {
-        let bad = |reason: String| LearnError::BadSave {
-            learner: NAME,
-            reason,
-        };
-        let s = Saved::deserialize(saved).map_err(|e| bad(e.to_string()))?;
-        if s.learner != NAME {
-            return Err(bad(format!("it was saved by {:?}", s.learner)));
-        }
+        let bad = saved::bad_save(NAME);
+        let s: Saved = saved::decode(NAME, saved)?;
         if (s.states, s.actions) != self.shape() {
             return Err(bad(format!(
                 "it is {} x {}, this learner {} x {}",

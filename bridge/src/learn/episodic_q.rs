@@ -9,6 +9,7 @@
 //! [`QLearner`]'s. An episode longer than `max_buffer` is applied in chunks as the buffer fills, so
 //! memory stays bounded for a task that never ends.
 
+use crate::learn::saved;
 use super::q::{Exploration, QConfig, QLearner};
 use super::{LearnError, Learner, QTable, Transition, check_bounds};
 use serde::{Deserialize, Serialize};
@@ -149,20 +150,11 @@ impl Learner for EpisodicQ {
             buffer: self.buffer.clone(),
             q: self.q.save()?,
         };
-        serde_json::to_value(saved).map_err(|e| LearnError::BadSave {
-            learner: NAME,
-            reason: e.to_string(),
-        })
+        saved::encode(NAME, &saved)
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError> {
-        let bad = |reason: String| LearnError::BadSave {
-            learner: NAME,
-            reason,
-        };
-        let s: Saved = serde_json::from_value(saved.clone()).map_err(|e| bad(e.to_string()))?;
-        if s.learner != NAME {
-            return Err(bad(format!("it was saved by {:?}", s.learner)));
-        }
+        let bad = saved::bad_save(NAME);
+        let s: Saved = saved::decode(NAME, saved)?;
         if s.max_buffer == 0 || s.buffer.len() > s.max_buffer {
             return Err(bad(format!(
                 "its buffer holds {} of at most {}",

@@ -16,6 +16,7 @@ pub mod pas;
 pub mod q;
 pub mod qlite;
 pub mod relational;
+mod saved;
 pub mod schedule;
 pub mod table;
 

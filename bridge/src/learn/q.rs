@@ -1,6 +1,7 @@
 //! Tabular Q-learning with floats (Watkins): `Q(s,a) += alpha (r + gamma max Q(s',.) - Q(s,a))`, with
 //! epsilon-greedy or Boltzmann (softmax with a temperature) exploration on a schedule.
 
+use crate::learn::saved;
 use super::{LearnError, Learner, QTable, Rng, Schedule, Transition, check_bounds};
 use serde::{Deserialize, Serialize};
 
@@ -172,14 +173,11 @@ impl Learner for QLearner {
             rng: self.rng.state(),
             steps: self.steps,
         };
-        serde_json::to_value(saved).map_err(|e| LearnError::BadSave { learner: NAME, reason: e.to_string() })
+        saved::encode(NAME, &saved)
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError> {
-        let bad = |reason: String| LearnError::BadSave { learner: NAME, reason };
-        let s: Saved = serde_json::from_value(saved.clone()).map_err(|e| bad(e.to_string()))?;
-        if s.learner != NAME {
-            return Err(bad(format!("it was saved by {:?}", s.learner)));
-        }
+        let bad = saved::bad_save(NAME);
+        let s: Saved = saved::decode(NAME, saved)?;
         if (s.table.states, s.table.actions) != self.shape() || s.table.values.len() != s.table.states * s.table.actions {
             return Err(bad(format!(
                 "its table is {} x {}, this learner's is {} x {}",

@@ -44,6 +44,7 @@
 //! or noise logarithm), which leaves eq. 3.2's value unchanged and keeps `(1 + tau)^q` finite for
 //! large values.
 
+use crate::learn::saved;
 use super::{LearnError, Learner, QTable, Rng, Transition, check_bounds};
 use serde::{Deserialize, Serialize};
 
@@ -314,20 +315,11 @@ impl Learner for QLiteLearner {
             rng: self.rng.state(),
             steps: self.steps,
         };
-        serde_json::to_value(saved).map_err(|e| LearnError::BadSave {
-            learner: NAME,
-            reason: e.to_string(),
-        })
+        saved::encode(NAME, &saved)
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError> {
-        let bad = |reason: String| LearnError::BadSave {
-            learner: NAME,
-            reason,
-        };
-        let s: Saved = serde_json::from_value(saved.clone()).map_err(|e| bad(e.to_string()))?;
-        if s.learner != NAME {
-            return Err(bad(format!("it was saved by {:?}", s.learner)));
-        }
+        let bad = saved::bad_save(NAME);
+        let s: Saved = saved::decode(NAME, saved)?;
         let shape = self.shape();
         for (what, table) in [("Q", &s.q), ("Delta", &s.delta)] {
             if (table.states, table.actions) != shape

@@ -31,6 +31,7 @@ pub mod model;
 pub mod sequence;
 pub mod similar;
 
+use crate::learn::saved;
 use super::{LearnError, Learner, QTable, Rng, Transition, check_bounds, q::QLearner};
 use model::{Outcome, SavedExperience, WorldModel};
 use sequence::{MAX_DEPTH, Sequence, current};
@@ -414,20 +415,11 @@ impl Learner for PasLearner {
             steps: self.steps,
             model_steps: self.model_steps,
         };
-        serde_json::to_value(saved).map_err(|e| LearnError::BadSave {
-            learner: NAME,
-            reason: e.to_string(),
-        })
+        saved::encode(NAME, &saved)
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError> {
-        let bad = |reason: String| LearnError::BadSave {
-            learner: NAME,
-            reason,
-        };
-        let s: Saved = Saved::deserialize(saved).map_err(|e| bad(e.to_string()))?;
-        if s.learner != NAME {
-            return Err(bad(format!("it was saved by {:?}", s.learner)));
-        }
+        let bad = saved::bad_save(NAME);
+        let s: Saved = saved::decode(NAME, saved)?;
         let mut fresh = Self::new(s.config, 0).map_err(|e| bad(e.to_string()))?;
         if s.history.len() > s.config.depth
             || s.history

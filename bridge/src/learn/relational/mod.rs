@@ -23,6 +23,7 @@ pub mod logic;
 pub mod rules;
 pub mod tree;
 
+use crate::learn::saved;
 use super::q::{Exploration, QLearner};
 use super::{LearnError, Learner, QTable, Rng, Rules, Transition, check_bounds};
 use engine::{Fact, Knowledge};
@@ -432,20 +433,11 @@ impl Learner for RelationalQ {
             buffer: self.buffer.clone(),
             tree: self.tree.clone(),
         };
-        serde_json::to_value(saved).map_err(|e| LearnError::BadSave {
-            learner: NAME,
-            reason: e.to_string(),
-        })
+        saved::encode(NAME, &saved)
     }
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), LearnError> {
-        let bad = |reason: String| LearnError::BadSave {
-            learner: NAME,
-            reason,
-        };
-        let s: Saved = serde_json::from_value(saved.clone()).map_err(|e| bad(e.to_string()))?;
-        if s.learner != NAME {
-            return Err(bad(format!("it was saved by {:?}", s.learner)));
-        }
+        let bad = saved::bad_save(NAME);
+        let s: Saved = saved::decode(NAME, saved)?;
         let (states, actions) = self.shape();
         s.tree.check(states * actions).map_err(bad)?;
         if s.buffer.len() > self.config.max_buffer {
