@@ -2,13 +2,19 @@
 //! no fontconfig or freetype is needed, but it needs the bytes of a TrueType font. Without one the plots
 //! are drawn without text.
 
-use plotters::style::FontStyle;
+use plotters::chart::{ChartContext, SeriesLabelPosition};
+use plotters::coord::CoordTranslate;
+use plotters::drawing::DrawingAreaErrorKind;
+use plotters::prelude::DrawingBackend;
+use plotters::style::{BLACK, Color, FontStyle, WHITE};
 use std::sync::OnceLock;
 
 /// Environment variable naming a .ttf / .otf file to use; `none` draws the plots without text.
 pub const FONT_ENV: &str = "TETHER_FONT";
 /// The family name the plots ask for.
 pub const FAMILY: &str = "sans-serif";
+/// The size of axis labels and legend text, in pixels.
+pub const LABEL_PX: u32 = 15;
 /// The largest font file read.
 const MAX_FONT_BYTES: u64 = 32 << 20;
 
@@ -57,4 +63,19 @@ fn register(path: &str) -> bool {
     [FontStyle::Normal, FontStyle::Bold]
         .iter()
         .all(|style| plotters::style::register_font(FAMILY, *style, bytes).is_ok())
+}
+
+/// Draws `chart`'s legend (the series given a label) at `position` in the plots' one style: label text,
+/// a translucent white box with a black border.
+pub fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    chart
+        .configure_series_labels()
+        .label_font((FAMILY, LABEL_PX))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(position)
+        .draw()
 }

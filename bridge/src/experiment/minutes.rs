@@ -3,7 +3,7 @@
 //! keeps them in `minutes.csv` and draws them in `minutes.png`.
 
 use super::error::ExperimentError;
-use super::fonts::{self, FAMILY};
+use super::fonts::{self, FAMILY, LABEL_PX};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -16,7 +16,6 @@ pub const MINUTES_HEADER: &str = "minute,reward,mean_reward";
 /// Size of the plot.
 const SIZE: (u32, u32) = (1000, 500);
 const CAPTION_PX: u32 = 22;
-const LABEL_PX: u32 = 15;
 
 /// Reward sums per emulated minute, with a moving mean over `window` minutes.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -127,14 +126,7 @@ impl MinuteCurve {
             if text {
                 line.label(label)
                     .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-                chart
-                    .configure_series_labels()
-                    .label_font((FAMILY, LABEL_PX))
-                    .background_style(WHITE.mix(0.8))
-                    .border_style(BLACK)
-                    .position(SeriesLabelPosition::LowerRight)
-                    .draw()
-                    .map_err(|e| err(&e))?;
+                fonts::draw_legend(&mut chart, SeriesLabelPosition::LowerRight).map_err(|e| err(&e))?;
             }
         }
         root.present().map_err(|e| err(&e))

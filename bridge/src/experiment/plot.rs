@@ -4,7 +4,7 @@
 use super::config::Experiment;
 use super::curve::Curve;
 use super::error::ExperimentError;
-use super::fonts::{self, FAMILY};
+use super::fonts::{self, FAMILY, LABEL_PX};
 use crate::learn::QTable;
 use plotters::prelude::*;
 use std::path::Path;
@@ -13,7 +13,6 @@ use std::path::Path;
 const CURVE_SIZE: (u32, u32) = (1000, 700);
 /// Caption and label sizes in pixels.
 const CAPTION_PX: u32 = 22;
-const LABEL_PX: u32 = 15;
 /// The heat map's cell width and its image's most height for the cells.
 const CELL_WIDTH: u32 = 90;
 const MAX_CELLS_HEIGHT: u32 = 1200;
@@ -100,14 +99,7 @@ pub fn learning_curve(path: &Path, curve: &Curve, exp: &Experiment) -> Result<()
     if text {
         mean.label(format!("mean return, last {window} episodes"))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .label_font((FAMILY, LABEL_PX))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(|e| err(&e))?;
+        fonts::draw_legend(&mut chart, SeriesLabelPosition::UpperLeft).map_err(|e| err(&e))?;
     }
 
     let mut chart = ChartBuilder::on(&bottom);

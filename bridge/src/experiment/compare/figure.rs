@@ -3,7 +3,7 @@
 
 use super::Plan;
 use crate::experiment::error::ExperimentError;
-use crate::experiment::fonts::{self, FAMILY};
+use crate::experiment::fonts::{self, FAMILY, LABEL_PX};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -11,7 +11,6 @@ use std::path::Path;
 const SIZE: (u32, u32) = (1000, 600);
 /// Caption and label sizes in pixels.
 const CAPTION_PX: u32 = 22;
-const LABEL_PX: u32 = 15;
 /// A colour per contestant, in order.
 const COLOURS: [RGBColor; 4] = [
     RGBColor(200, 40, 40),
@@ -89,14 +88,7 @@ pub fn steps(
         }
     }
     if text {
-        chart
-            .configure_series_labels()
-            .label_font((FAMILY, LABEL_PX))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::LowerRight)
-            .draw()
-            .map_err(|e| err(&e))?;
+        fonts::draw_legend(&mut chart, SeriesLabelPosition::LowerRight).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))
 }
