@@ -179,11 +179,7 @@ impl Learner for CrawlerLearner {
     /// The paper's update, with the repeated-no-move penalty. After the learning phase the table stays
     /// as learned (the paper exploits it unchanged).
     fn learn(&mut self, t: &Transition) -> Result<(), LearnError> {
-        check_bounds(self.shape(), t.state, Some(t.action))?;
-        check_bounds(self.shape(), t.next_state, None)?;
-        if !t.reward.is_finite() {
-            return Err(LearnError::BadParameter { name: "reward", value: t.reward, why: "rewards must be finite" });
-        }
+        crate::learn::check_transition(self.shape(), t)?;
         if self.done() {
             self.last_action = Some(t.action);
             return Ok(());

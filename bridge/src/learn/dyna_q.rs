@@ -239,15 +239,7 @@ impl Learner for DynaQ {
             .unwrap_or(0))
     }
     fn learn(&mut self, t: &Transition) -> Result<(), LearnError> {
-        check_bounds(self.shape(), t.state, Some(t.action))?;
-        check_bounds(self.shape(), t.next_state, None)?;
-        if !t.reward.is_finite() {
-            return Err(LearnError::BadParameter {
-                name: "reward",
-                value: t.reward,
-                why: "rewards must be finite",
-            });
-        }
+        crate::learn::check_transition(self.shape(), t)?;
         let key = self.key(t.state);
         let next = if self.config.history == 0 {
             t.next_state as u64

@@ -123,15 +123,7 @@ impl Learner for EpisodicQ {
     }
     fn learn(&mut self, t: &Transition) -> Result<(), LearnError> {
         // Checked now, so that a bad transition is refused where it is given, not at the episode's end.
-        check_bounds(self.shape(), t.state, Some(t.action))?;
-        check_bounds(self.shape(), t.next_state, None)?;
-        if !t.reward.is_finite() {
-            return Err(LearnError::BadParameter {
-                name: "reward",
-                value: t.reward,
-                why: "rewards must be finite",
-            });
-        }
+        crate::learn::check_transition(self.shape(), t)?;
         self.buffer
             .push((t.state, t.action, t.reward, t.next_state, t.terminal));
         if self.buffer.len() >= self.max_buffer {

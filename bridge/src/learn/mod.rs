@@ -155,6 +155,17 @@ pub enum LearnError {
     },
 }
 
+/// Check that a transition fits a `(states, actions)` shape (its state, action and next state) and that
+/// its reward is finite: what every tabular learner's `learn` checks first.
+pub fn check_transition(shape: (usize, usize), t: &Transition) -> Result<(), LearnError> {
+    check_bounds(shape, t.state, Some(t.action))?;
+    check_bounds(shape, t.next_state, None)?;
+    if !t.reward.is_finite() {
+        return Err(LearnError::BadParameter { name: "reward", value: t.reward, why: "rewards must be finite" });
+    }
+    Ok(())
+}
+
 /// Check that `state` and `action` fit a `(states, actions)` shape.
 pub fn check_bounds(shape: (usize, usize), state: usize, action: Option<usize>) -> Result<(), LearnError> {
     if state >= shape.0 {

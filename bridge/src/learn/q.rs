@@ -153,11 +153,7 @@ impl Learner for QLearner {
         Ok(self.table.argmax(state))
     }
     fn learn(&mut self, t: &Transition) -> Result<(), LearnError> {
-        check_bounds(self.shape(), t.state, Some(t.action))?;
-        check_bounds(self.shape(), t.next_state, None)?;
-        if !t.reward.is_finite() {
-            return Err(LearnError::BadParameter { name: "reward", value: t.reward, why: "rewards must be finite" });
-        }
+        crate::learn::check_transition(self.shape(), t)?;
         let future = if t.terminal { 0.0 } else { self.table.max(t.next_state) };
         let old = self.table.get(t.state, t.action);
         let target = t.reward + self.config.gamma * future;

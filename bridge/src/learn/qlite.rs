@@ -283,15 +283,7 @@ impl Learner for QLiteLearner {
         Ok(self.q.argmax(state))
     }
     fn learn(&mut self, t: &Transition) -> Result<(), LearnError> {
-        check_bounds(self.shape(), t.state, Some(t.action))?;
-        check_bounds(self.shape(), t.next_state, None)?;
-        if !t.reward.is_finite() {
-            return Err(LearnError::BadParameter {
-                name: "reward",
-                value: t.reward,
-                why: "rewards must be finite",
-            });
-        }
+        crate::learn::check_transition(self.shape(), t)?;
         let potential = if t.terminal {
             0.0
         } else {

@@ -336,15 +336,7 @@ impl PasLearner {
     }
 
     fn check_transition(&self, t: &Transition) -> Result<(), LearnError> {
-        check_bounds(self.shape(), t.state, Some(t.action))?;
-        check_bounds(self.shape(), t.next_state, None)?;
-        if !t.reward.is_finite() {
-            return Err(LearnError::BadParameter {
-                name: "reward",
-                value: t.reward,
-                why: "rewards must be finite",
-            });
-        }
+        crate::learn::check_transition(self.shape(), t)?;
         Ok(())
     }
 }

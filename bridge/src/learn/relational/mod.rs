@@ -405,15 +405,7 @@ impl Learner for RelationalQ {
         })
     }
     fn learn(&mut self, t: &Transition) -> Result<(), LearnError> {
-        check_bounds(self.shape(), t.state, Some(t.action))?;
-        check_bounds(self.shape(), t.next_state, None)?;
-        if !t.reward.is_finite() {
-            return Err(LearnError::BadParameter {
-                name: "reward",
-                value: t.reward,
-                why: "rewards must be finite",
-            });
-        }
+        crate::learn::check_transition(self.shape(), t)?;
         self.buffer
             .push((t.state, t.action, t.reward, t.next_state, t.terminal));
         if self.buffer.len() >= self.config.max_buffer {
