@@ -15,8 +15,9 @@ fn corpus_matches_gpsim() {
     for name in PROGRAMS {
         let gpsim = run_gpsim(name);
         let (tether, _) = run_tether(name);
-        let (gpsim, tether) = if known_difference(name).is_some() {
-            assert_ne!(gpsim.cycles, tether.cycles, "{name}: the known difference is gone; drop it from KNOWN_DIFFERENCES");
+        let (gpsim, tether) = if let Some((delta, why)) = known_difference(name) {
+            let got = tether.cycles as i64 - gpsim.cycles as i64;
+            assert_eq!(got, delta, "{name}: tether {} cycles, gpsim {}; the known difference ({why}) is {delta}", tether.cycles, gpsim.cycles);
             (gpsim.without_cycles(), tether.without_cycles())
         } else {
             (gpsim, tether)

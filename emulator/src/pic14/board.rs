@@ -23,6 +23,8 @@ use crate::pic14::regs::config;
 pub const DEFAULT_CLOCK_HZ: u64 = 4_000_000;
 /// Instructions a program-memory read makes the core ignore after the one that sets EECON1.RD.
 const PROGRAM_READ_IGNORED: u16 = 2;
+/// RC6, the USART's TX pin (driven by the USART while SPEN is set).
+const TX_PIN_BIT: u8 = 6;
 
 /// Why a run returned.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -302,6 +304,9 @@ impl Pic16f877 {
     /// The level of a pin now.
     pub fn pin_level(&self, port: Port, bit: u8) -> Result<bool, EmuError> {
         Self::check_pin(port, bit)?;
+        if port == Port::C && bit == TX_PIN_BIT && self.io.usart.drives_tx_pin() {
+            return Ok(self.io.usart.tx_level(self.cpu.cycles));
+        }
         Ok(self.io.gpio.ports[port.index()].levels(port.mask()) & (1 << bit) != 0)
     }
 

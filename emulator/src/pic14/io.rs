@@ -61,6 +61,8 @@ const SLOTS: usize = 13;
 const CCP1_PIN: u8 = 1 << 2;
 /// CCP2's pin, RC1.
 const CCP2_PIN: u8 = 1 << 1;
+/// RC6: the USART's TX pin.
+const TX_PIN: u8 = 1 << 6;
 /// CCPR1L.
 const CCPR1L: u16 = 0x015;
 /// CCPR1H.
@@ -349,7 +351,7 @@ impl Io {
             CCP2CON => self.ccp[1].con,
             PORTA => self.gpio.read(Port::A) & !self.analog_pins().0,
             PORTB => self.gpio.read(Port::B),
-            PORTC => self.gpio.read(Port::C),
+            PORTC => self.read_portc(cycle),
             PORTD => self.gpio.read(Port::D),
             PORTE => self.gpio.read(Port::E) & !self.analog_pins().1,
             INTCON => self.intcon,
@@ -365,7 +367,7 @@ impl Io {
             PIE1 => self.pie1,
             PIE2 => self.pie2,
             PCON => self.pcon,
-            TXSTA => self.usart.read_txsta(cycle),
+            TXSTA => self.usart.read_txsta(),
             SPBRG => self.usart.spbrg,
             ADCON1 => self.adcon1,
             ADCON0 => self.adc.adcon0,
@@ -418,6 +420,17 @@ impl Io {
             self.set_ccp_pin(pin, high, cycle);
             self.sched.set(slot, fall.map(|d| cycle + d));
         }
+    }
+
+    /// PORTC as read at `cycle`: while SPEN is set the USART drives RC6 (TX) whatever TRISC says
+    /// (datasheet 10.0: SPEN "configures RC7/RX/DT and RC6/TX/CK pins as serial port pins").
+    fn read_portc(&self, cycle: u64) -> u8 {
+        let levels = self.gpio.read(Port::C);
+        if !self.usart.drives_tx_pin() {
+            return levels;
+        }
+        let tx = if self.usart.tx_level(cycle) { TX_PIN } else { 0 };
+        (levels & !TX_PIN) | tx
     }
 
     /// Changes a port through `f` at `cycle`; on PORTC, an edge of RC2 / RC1 is an event for a CCP in
@@ -851,10 +864,12 @@ impl Bus for Io {
 
     fn stable(&self, addr: u16) -> bool {
         let c = self.map[usize::from(addr) % DATA_SPACE];
-        // Not TMR0 / TMR1 / TMR2 (they count without events), RCREG (a read pops it), TXSTA (TRMT
-        // follows the BRG phase) or TRISE / the unmodelled modules' plain registers (fine, but rare).
+        // Not TMR0 / TMR1 / TMR2 (they count without events), RCREG (a read pops it), PORTC while a
+        // frame is on RC6 (the TX pin moves every bit, with no event) or TRISE / the unmodelled modules'
+        // plain registers (fine, but rare).
         c & GPR != 0
-            || matches!(c, INTCON | PIR1 | PIR2 | PORTA | PORTB | PORTC | PORTD | PORTE | EECON1 | ADCON0 | RCSTA)
+            || matches!(c, INTCON | PIR1 | PIR2 | PORTA | PORTB | PORTD | PORTE | EECON1 | ADCON0 | RCSTA | TXSTA)
+            || (c == PORTC && !(self.usart.drives_tx_pin() && self.usart.tx_pin_moving()))
     }
 
     #[inline(always)]

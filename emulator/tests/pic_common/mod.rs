@@ -10,21 +10,34 @@ use tether_emulator::image::pic14::{parse_hex, parse_listing_symbols};
 use tether_emulator::pic14::{Pic16f877, RunStop};
 
 /// The corpus programs (each `NAME.asm` with its `.hex`, `.cod`, `.lst` and `.expect`).
-pub const PROGRAMS: &[&str] = &["arith", "jumptable", "indirect", "qlearn", "tmr0int", "eeprom", "usart", "timers", "adc", "pwm", "compare", "capture", "pgmread"];
+pub const PROGRAMS: &[&str] = &["arith", "jumptable", "indirect", "qlearn", "tmr0int", "eeprom", "usart", "timers", "adc", "pwm", "compare", "capture", "pgmread", "txtiming"];
 
-/// Programs where gpsim departs from the datasheet, what differs, and the datasheet's words. For these
-/// the compared state leaves the cycle count out (everything else must still agree), and the golden
-/// test checks tether's own count from the `.expect` file's `tether_cycles` line.
-pub const KNOWN_DIFFERENCES: &[(&str, &str)] = &[(
-    "eeprom",
-    "EEPROM write time: gpsim 0.31 clears WR about 20 instruction cycles after it is set; the datasheet \
-     (DS30292, parameter D122 TDEW, \"Erase/Write cycle time\", 4 ms typical) makes it 4,000 cycles at \
-     4 MHz, which tether uses",
-)];
+/// Programs where gpsim departs from the datasheet: the name, tether's cycles at `done` minus gpsim's
+/// (asserted exactly), and what differs with the datasheet's words. For these the compared state
+/// leaves the cycle count out (everything else must still agree), and the golden test checks tether's
+/// own count from the `.expect` file's `tether_cycles` line.
+pub const KNOWN_DIFFERENCES: &[(&str, i64, &str)] = &[
+    (
+        "eeprom",
+        15_912,
+        "EEPROM write time: gpsim 0.31 clears WR about 20 instruction cycles after it is set; the datasheet \
+         (DS30292, parameter D122 TDEW, \"Erase/Write cycle time\", 4 ms typical) makes it 4,000 cycles at \
+         4 MHz, which tether uses",
+    ),
+    (
+        "usart",
+        54,
+        "TRMT: gpsim 0.31 sets it (and moves TXREG into the TSR) when the last stop bit begins; the \
+         datasheet (DS30292, 10.2.1: \"The TSR register is not loaded until the STOP bit has been \
+         transmitted from the previous load\", TRMT \"is set when the TSR register is empty\") when it \
+         has been transmitted, a bit time (52 cycles) later; the TRMT loop turns once more (3 cycles), \
+         less gpsim's BRG phase (it keeps the phase from before the SPBRG write)",
+    ),
+];
 
-/// The known difference of `name`, if any.
-pub fn known_difference(name: &str) -> Option<&'static str> {
-    KNOWN_DIFFERENCES.iter().find(|(n, _)| *n == name).map(|(_, why)| *why)
+/// The known difference of `name`, if any: tether's cycles minus gpsim's, and why.
+pub fn known_difference(name: &str) -> Option<(i64, &'static str)> {
+    KNOWN_DIFFERENCES.iter().find(|(n, _, _)| *n == name).map(|&(_, d, why)| (d, why))
 }
 
 /// No corpus program runs longer than this many cycles.

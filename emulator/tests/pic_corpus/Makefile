@@ -4,7 +4,7 @@
 #               byte; the .cod and .lst except gpasm's build date and time (the .cod directory block's
 #               date and time bytes, offsets 321..329; the .lst page headers, which carry it)
 GPASM ?= gpasm
-PROGRAMS := arith jumptable indirect qlearn tmr0int eeprom usart timers adc pwm compare capture pgmread
+PROGRAMS := arith jumptable indirect qlearn tmr0int eeprom usart timers adc pwm compare capture pgmread txtiming
 
 all: $(PROGRAMS:=.hex)
 

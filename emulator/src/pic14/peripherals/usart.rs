@@ -6,12 +6,23 @@
 //! a new value to the SPBRG register causes the BRG timer to be reset", 10.1), and "the actual
 //! transmission will not occur until the TXREG register has been loaded with data and the baud rate
 //! generator (BRG) has produced a shift clock" (10.2.1): a frame starts on the first BRG tick at or
-//! after the byte reaches the shift register TSR, and no earlier than the end of the previous frame's
-//! stop bit. A byte written to TXREG moves to the TSR at once when it is empty (TXIF set again), else
-//! waits in TXREG with TXIF clear. The TSR is empty once the start and data bits are out, when the
-//! stop bit begins: TXREG moves in then (TXIF), or TRMT is set. TRMT also reads 1 while a loaded byte
-//! waits for its first shift clock on an idle line. The byte is stamped with the cycle its stop bit ends. These
-//! points are the ones gpsim 0.31 shows (see the corpus's `usart` program).
+//! after the byte reaches the shift register TSR. "Normally, when transmission is first started, the TSR
+//! register is empty. At that point, transfer to the TXREG register will result in an immediate
+//! transfer to TSR, resulting in an empty TXREG" (10.2.1): a byte written while the TSR is empty moves
+//! in at once (TRMT falls, TXIF stays set); otherwise it waits in TXREG with TXIF clear. "The TSR
+//! register is not loaded until the STOP bit has been transmitted from the previous load. As soon as the
+//! STOP bit is transmitted, the TSR is loaded with new data from the TXREG register (if available)",
+//! and TRMT "is set when the TSR register is empty" (10.2.1): the TSR holds a frame until its stop bit
+//! ends; then the waiting byte moves in (TXIF rises, its start bit begins on that same shift clock, so
+//! back-to-back frames leave no gap) or TRMT rises. TXIF is 0 until the transmitter is enabled (PIR1
+//! resets to 0; "Enable the transmission by setting bit TXEN, which will also set bit TXIF", 10.2.1).
+//! The byte is stamped with the cycle its stop bit ends. The TX pin (RC6, read through PORTC while SPEN
+//! is set) follows the frame: high when idle, the start bit low, the data bits LSb first, the 9th bit
+//! with TX9, the stop bit high, each [`Usart::bit_cycles`] long.
+//!
+//! gpsim 0.31 differs (written down in `emulator/tests/pic_corpus/PROVENANCE.md`): it sets TRMT and
+//! moves TXREG into the TSR when the stop bit begins, a bit time early, and starts its BRG at SPEN
+//! rather than at the SPBRG write.
 //!
 //! Receive: bytes pushed from outside arrive back to back at the firmware's own baud while SPEN and
 //! CREN are set, into the two-deep receive FIFO (RCIF while it is not empty). A byte that arrives with
@@ -72,8 +83,9 @@ pub struct Usart {
     pub spbrg: u8,
     /// TXREG holds a byte waiting for the TSR.
     txreg: Option<u8>,
-    /// The byte in the TSR and the cycle its frame starts (its start bit's first BRG tick).
-    tsr: Option<(u8, u64)>,
+    /// The frame in the TSR (the data bits, the 9th in bit 8) and the cycle it starts (its start bit's
+    /// first BRG tick).
+    tsr: Option<(u16, u64)>,
     /// The cycle the BRG last restarted (SPBRG written).
     brg_origin: u64,
     /// The cycle the line is free again (the end of the last frame's stop bit).
@@ -178,9 +190,9 @@ impl Usart {
         self.txsta & txsta::TXEN != 0 && self.rcsta & rcsta::SPEN != 0
     }
 
-    /// TXIF: TXREG is empty.
+    /// TXIF: TXREG is empty and the transmitter enabled.
     pub fn txif(&self) -> bool {
-        self.txreg.is_none()
+        self.txreg.is_none() && self.tx_enabled()
     }
 
     /// RCIF: the receive FIFO holds a byte.
@@ -188,11 +200,34 @@ impl Usart {
         !self.rx_fifo.is_empty()
     }
 
-    /// TXSTA as read at `cycle` (TRMT live).
-    pub fn read_txsta(&self, cycle: u64) -> u8 {
-        // A byte waiting for its first shift clock on an idle line has not reached the shift register.
-        let empty = self.tsr.is_none_or(|(_, start)| cycle < start && cycle >= self.line_free);
-        (self.txsta & !txsta::TRMT) | if empty { txsta::TRMT } else { 0 }
+    /// TXSTA as read (TRMT: the TSR is empty; it changes only at a TXREG write and at a frame's end).
+    pub fn read_txsta(&self) -> u8 {
+        (self.txsta & !txsta::TRMT) | if self.tsr.is_none() { txsta::TRMT } else { 0 }
+    }
+
+    /// Whether the USART drives the TX pin (RC6): SPEN set.
+    pub fn drives_tx_pin(&self) -> bool {
+        self.rcsta & rcsta::SPEN != 0
+    }
+
+    /// Whether the TX pin's level can change before the next event (a frame is in the TSR).
+    pub fn tx_pin_moving(&self) -> bool {
+        self.tsr.is_some()
+    }
+
+    /// The TX pin's level at `cycle` while [`Usart::drives_tx_pin`]: high when idle and for the stop bit,
+    /// low for the start bit, the data bits LSb first in between.
+    pub fn tx_level(&self, cycle: u64) -> bool {
+        let Some((frame, start)) = self.tsr else { return true };
+        if cycle < start {
+            return true;
+        }
+        let bit = (cycle - start) / self.bit_cycles();
+        match bit {
+            0 => false,
+            b if b <= self.data_bits() => frame >> (b - 1) & 1 != 0,
+            _ => true,
+        }
     }
 
     /// TXREG written at `cycle`.
@@ -205,27 +240,27 @@ impl Usart {
         if self.tsr.is_none() && self.tx_enabled() {
             if let Some(b) = self.txreg.take() {
                 let start = self.next_tick(cycle.max(self.line_free));
-                self.tsr = Some((b, start));
+                let ninth = if self.txsta & (txsta::TX9 | txsta::TX9D) == txsta::TX9 | txsta::TX9D { 0x100 } else { 0 };
+                self.tsr = Some((u16::from(b) | ninth, start));
             }
         }
     }
 
-    /// When the TSR next empties (its stop bit begins).
+    /// When the TSR next empties (its frame's stop bit ends).
     pub fn tx_due(&self) -> Option<u64> {
-        self.tsr.map(|(_, start)| start + (1 + self.data_bits()) * self.bit_cycles())
+        self.tsr.map(|(_, start)| start + (2 + self.data_bits()) * self.bit_cycles())
     }
 
-    /// The TSR emptied at `cycle`: the byte is on its way out (stamped with its stop bit's end), and
-    /// TXREG moves in.
+    /// The frame's stop bit ended at `cycle`: the byte is out (stamped with that cycle), the TSR is
+    /// empty, and TXREG moves in.
     pub fn tx_done(&mut self, cycle: u64) {
-        if let Some((b, start)) = self.tsr.take() {
-            let end = start + (2 + self.data_bits()) * self.bit_cycles();
-            self.line_free = end;
+        if let Some((frame, _)) = self.tsr.take() {
+            self.line_free = cycle;
             if self.output.len() == QUEUE_CAPACITY {
                 self.output.pop_front();
                 self.output_dropped += 1;
             }
-            self.output.push_back((end, b));
+            self.output.push_back((cycle, frame as u8));
         }
         self.load_tsr(cycle);
     }
