@@ -32,6 +32,13 @@ const SPEN_WRITE: u64 = 6;
 const FIRST_WRITE: u64 = 8;
 /// The second TXREG write's cycle (waits in TXREG).
 const SECOND_WRITE: u64 = 11;
+/// TXSTA, PIR1 and PORTC (data addresses) and the bits followed in them.
+const TXSTA: u16 = 0x98;
+const PIR1: u16 = 0x0C;
+const PORTC: u16 = 0x07;
+const TRMT: u8 = 1 << 1;
+const TXIF: u8 = 1 << 4;
+const TX_PIN: u8 = 1 << 6;
 /// The bytes sent.
 const BYTES: [u8; 2] = [0x55, 0x0F];
 
@@ -47,11 +54,20 @@ enum Signal {
 type Event = (u64, Signal, bool);
 
 fn levels(txsta: u8, pir1: u8, portc: u8) -> [(Signal, bool); 3] {
-    [(Signal::Trmt, txsta & 0x02 != 0), (Signal::Txif, pir1 & 0x10 != 0), (Signal::Tx, portc & 0x40 != 0)]
+    [
+        (Signal::Trmt, txsta & TRMT != 0),
+        (Signal::Txif, pir1 & TXIF != 0),
+        (Signal::Tx, portc & TX_PIN != 0),
+    ]
 }
 
 /// Appends the changes from `before` (or all levels when there is none) to `now` at `cycle`.
-fn note(log: &mut Vec<Event>, before: &mut Option<[(Signal, bool); 3]>, now: [(Signal, bool); 3], cycle: u64) {
+fn note(
+    log: &mut Vec<Event>,
+    before: &mut Option<[(Signal, bool); 3]>,
+    now: [(Signal, bool); 3],
+    cycle: u64,
+) {
     for (i, &(s, v)) in now.iter().enumerate() {
         if before.is_none_or(|b| b[i].1 != v) {
             log.push((cycle, s, v));
@@ -66,7 +82,11 @@ fn tether_log() -> (Vec<Event>, Pic16f877) {
     let mut before = None;
     for _ in 0..STEPS {
         board.run_for(1).expect("runs");
-        let now = levels(board.register(0x98), board.register(0x0C), board.register(0x07));
+        let now = levels(
+            board.register(TXSTA),
+            board.register(PIR1),
+            board.register(PORTC),
+        );
         note(&mut log, &mut before, now, board.cycles());
     }
     (log, board)
@@ -103,7 +123,10 @@ fn gpsim_log() -> Vec<Event> {
             pir1 = hex(v);
         } else if let Some(v) = line.strip_prefix("portc = 0x") {
             portc = hex(v);
-        } else if let Some(cycle) = line.strip_prefix("0x").and_then(|l| l.split_whitespace().next()) {
+        } else if let Some(cycle) = line
+            .strip_prefix("0x")
+            .and_then(|l| l.split_whitespace().next())
+        {
             // An instruction's trace line: the registers read just before were the state at its cycle.
             let cycle = u64::from_str_radix(cycle, 16).expect("cycle");
             if let (Some(t), Some(p), Some(c)) = (txsta.take(), pir1.take(), portc.take()) {
@@ -176,19 +199,42 @@ fn gpsim_differs_from_tether_as_written_down() {
     // The same line: the same bits with the same lengths, gpsim's shift clocks 2 cycles before
     // tether's (its BRG kept the phase it had before the SPBRG write at cycle 2) and its edges seen one
     // cycle after the shift clock (an event at cycle t after the instruction starting at t).
-    let tx = |log: &[Event]| -> Vec<(u64, bool)> { log.iter().filter(|e| e.1 == Signal::Tx).map(|e| (e.0, e.2)).collect() };
-    let shifted: Vec<(u64, bool)> =
-        tx(&tether).iter().map(|&(c, v)| if c > FIRST_WRITE { (c - 1, v) } else { (c, v) }).collect();
+    let tx = |log: &[Event]| -> Vec<(u64, bool)> {
+        log.iter()
+            .filter(|e| e.1 == Signal::Tx)
+            .map(|e| (e.0, e.2))
+            .collect()
+    };
+    let shifted: Vec<(u64, bool)> = tx(&tether)
+        .iter()
+        .map(|&(c, v)| if c > FIRST_WRITE { (c - 1, v) } else { (c, v) })
+        .collect();
     assert_eq!(shifted, tx(&gpsim));
     let at = |log: &[Event], s: Signal, v: bool, after: u64| {
-        log.iter().find(|e| e.1 == s && e.2 == v && e.0 > after).map(|e| e.0)
+        log.iter()
+            .find(|e| e.1 == s && e.2 == v && e.0 > after)
+            .map(|e| e.0)
     };
     // gpsim's TXIF reads 0 for one cycle two cycles after the write that went straight into the TSR.
-    assert_eq!(at(&gpsim, Signal::Txif, false, SPEN_WRITE + 1), Some(FIRST_WRITE + 2));
-    assert_eq!(at(&gpsim, Signal::Txif, true, FIRST_WRITE + 2), Some(FIRST_WRITE + 3));
+    assert_eq!(
+        at(&gpsim, Signal::Txif, false, SPEN_WRITE + 1),
+        Some(FIRST_WRITE + 2)
+    );
+    assert_eq!(
+        at(&gpsim, Signal::Txif, true, FIRST_WRITE + 2),
+        Some(FIRST_WRITE + 3)
+    );
     // TXIF and the TX pin go high at SPEN, TRMT falls at the first write: the same cycle in both.
-    for (s, v, after) in [(Signal::Txif, true, 1), (Signal::Tx, true, 1), (Signal::Trmt, false, 1)] {
-        assert_eq!(at(&gpsim, s, v, after), at(&tether, s, v, after), "{s:?} -> {v}");
+    for (s, v, after) in [
+        (Signal::Txif, true, 1),
+        (Signal::Tx, true, 1),
+        (Signal::Trmt, false, 1),
+    ] {
+        assert_eq!(
+            at(&gpsim, s, v, after),
+            at(&tether, s, v, after),
+            "{s:?} -> {v}"
+        );
     }
     // The waiting byte moves into the TSR (TXIF rises): gpsim when the first stop bit begins (521),
     // tether when it has been transmitted (574), a bit time and the phase later.

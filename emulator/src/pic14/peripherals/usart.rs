@@ -18,7 +18,9 @@
 //! resets to 0; "Enable the transmission by setting bit TXEN, which will also set bit TXIF", 10.2.1).
 //! The byte is stamped with the cycle its stop bit ends. The TX pin (RC6, read through PORTC while SPEN
 //! is set) follows the frame: high when idle, the start bit low, the data bits LSb first, the 9th bit
-//! with TX9, the stop bit high, each [`Usart::bit_cycles`] long.
+//! with TX9, the stop bit high, each [`Usart::bit_cycles`] long. Its edges are not queued as pin
+//! changes (ten a byte, for nobody: a UART reader takes the bytes from the board's UART output, each
+//! stamped with the cycle its stop bit ends, which is the cycle the line says the byte is complete).
 //!
 //! gpsim 0.31 differs (written down in `emulator/tests/pic_corpus/PROVENANCE.md`): it sets TRMT and
 //! moves TXREG into the TSR when the stop bit begins, a bit time early, and starts its BRG at SPEN
