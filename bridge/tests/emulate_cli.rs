@@ -180,7 +180,7 @@ fn pic16f877_usart_goes_to_stdout() {
     let out = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "done", "--bench"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(out.stdout, b"Hi PIC\r\n");
-    assert!(String::from_utf8_lossy(&out.stderr).contains("4167 instruction cycles"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("4221 instruction cycles"));
     let bad = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "nope"]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("no label named nope"));
@@ -194,7 +194,7 @@ fn pic16f877_sdcc_hello_stops_at_a_map_symbol() {
     let out = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "_done", "--bench"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(out.stdout, b"hello\n");
-    assert!(String::from_utf8_lossy(&out.stderr).contains("3561 instruction cycles"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("3615 instruction cycles"));
     let bad = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "done"]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("no label named done"));
@@ -310,7 +310,7 @@ fn pic16f877_until_symbol_falls_back_to_the_cod_file() {
     let out = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "done", "--bench"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(out.stdout, b"Hi PIC\r\n");
-    assert!(String::from_utf8_lossy(&out.stderr).contains("4167 instruction cycles"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("4221 instruction cycles"));
     let bad = tether(&["--mcu", "pic16f877", "--image", hex.to_str().unwrap(), "--until-symbol", "nope"]);
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(!bad.status.success() && err.contains("no label named nope") && err.contains("usart.cod"), "{err}");

@@ -1222,14 +1222,21 @@ fn boot_agrees_with_gpsim_to_the_cycle() {
     let boot = dev.wait_frame(HZ).expect("the boot Identity");
     println!("first entry of io_reports_poll: tether {ours_poll} cycles, gpsim {g_poll}");
     assert_eq!(boot.bytes, g_bytes, "the bytes written to TXREG");
-    // Polling TXIF, tether leaves the wait a few loop turns later than gpsim: the shift clock's phase
-    // (emulator/tests/pic_corpus/PROVENANCE.md, "USART transmit polling"; firmware/pic14/hello has the
-    // same 9 cycles). Everything before the first byte agrees to the cycle (above).
-    assert!(
-        ours_poll.abs_diff(g_poll) <= 12,
+    // Polling TXIF, tether writes each byte a bit time later than gpsim: the byte waiting in TXREG
+    // moves into the TSR (TXIF) when the previous stop bit has been transmitted (datasheet 10.2.1,
+    // tether), not when it begins (gpsim 0.31), 52 cycles at 19200 baud; less gpsim's later shift clock
+    // (its BRG restarts at SPEN, tether's at the SPBRG write) and the TXIF loop's 3-cycle turns: 45
+    // (emulator/tests/pic_corpus/PROVENANCE.md, case 2). Everything before the first byte agrees to the
+    // cycle (above).
+    assert_eq!(
+        ours_poll as i64 - g_poll as i64,
+        TX_POLL_BEHIND_GPSIM,
         "tether {ours_poll}, gpsim {g_poll}"
     );
 }
+
+/// Cycles tether reaches io-server's first report poll after gpsim: the TXIF case above.
+const TX_POLL_BEHIND_GPSIM: i64 = 45;
 
 /// Cycles io-server spends per request kind (the figures of docs/BENCHMARKS.md, "io-server on the
 /// PIC16F877"): `answer` from entering `io_answer` (the request decoded) to entering `cq_send` (the
