@@ -58,3 +58,24 @@ fn benchmark_image_agrees_with_gpsim() {
     assert_eq!(gpsim.cycles, 104_334_339);
     assert_eq!(tether, gpsim);
 }
+
+#[test]
+#[ignore = "oracle: needs gpsim, run from .ci/run"]
+fn usart_output_matches_gpsim() {
+    // gpsim shows no serial line in batch mode; `tools/gpsim-usart` logs the bytes handed to TXREG,
+    // which is what goes out on RC6. tether's bytes are the ones whose stop bit has ended by `done`
+    // (every corpus program that transmits waits for TRMT first).
+    let script = corpus_dir().join("../../../tools/gpsim-usart");
+    for name in PROGRAMS {
+        let out = std::process::Command::new(&script)
+            .arg(corpus_dir().join(format!("{name}.cod")))
+            .arg("done")
+            .stdin(std::process::Stdio::null())
+            .output()
+            .expect("tools/gpsim-usart runs (needs gpsim and python3)");
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let (_, mut board) = run_tether(name);
+        let ours: Vec<u8> = board.uart_output().map(|(_, b)| b).collect();
+        assert_eq!(ours, out.stdout, "{name}: the bytes sent");
+    }
+}
