@@ -2,7 +2,7 @@
 # (Makefile.pic, `make pic`).
 #
 #   make                 build io-server-$(ROBOT) (ROBOT=alice by default)
-#   make ROBOT=qbert     the same with robots/qbert.h (qbot, qbot9: the quadruped)
+#   make ROBOT=qbert     the same with robots/qbert.h (qbot, qbot9: the quadruped; epuck)
 #   make images          build every robot into ../images/atmega328p/
 #                        (io-server-<robot>.elf, .hex, .map), the committed images
 #   make check           rebuild every image into a temporary folder and fail if
@@ -16,7 +16,7 @@
 # without the folder.  See ../images/PROVENANCE.md.
 
 ROBOT  ?= alice
-ROBOTS  = alice qbert qbot qbot9
+ROBOTS  = alice qbert qbot qbot9 epuck
 
 AVR_CC      ?= avr-gcc
 AVR_OBJCOPY ?= avr-objcopy

@@ -68,6 +68,59 @@ uint8_t robot_act(uint8_t action)
     return TETHER_CODE_NONE;
 }
 
+#elif defined(ROBOT_KIND_PWM_WHEELS)
+
+/* Two wheels whose speed is a PWM duty on the enable pin and whose way is
+ * the direction pin (robots/epuck.h); Act picks a motor choice per wheel. */
+static const uint8_t sensor_channels[] = ROBOT_SENSOR_CHANNELS;
+/* {PWM duty, forward} of each motor choice */
+static const uint8_t wheel_speeds[ROBOT_WHEEL_CHOICES][2] = ROBOT_WHEEL_SPEEDS;
+
+#if ROBOT_ACTION_COUNT != ROBOT_WHEEL_CHOICES * ROBOT_WHEEL_CHOICES
+#error "a PWM-wheels pin map's actions are every (left, right) pair of its motor choices"
+#endif
+
+void robot_init(void)
+{
+    step_level = 0u;
+    (void)pins_set_mode(ROBOT_LEFT_EN_PIN, TETHER_PIN_PWM);
+    (void)pins_set_mode(ROBOT_LEFT_DIR_PIN, TETHER_PIN_OUTPUT);
+    (void)pins_set_mode(ROBOT_RIGHT_EN_PIN, TETHER_PIN_PWM);
+    (void)pins_set_mode(ROBOT_RIGHT_DIR_PIN, TETHER_PIN_OUTPUT);
+    (void)pins_set_mode(ROBOT_STEP_PIN, TETHER_PIN_OUTPUT);
+    encoder_init(ROBOT_ENCODER_COUNT);
+}
+
+void robot_observe(tether_observation_t *obs)
+{
+    uint8_t i;
+    obs->sensor_count = ROBOT_SENSOR_COUNT;
+    for (i = 0; i < ROBOT_SENSOR_COUNT; i++) {
+        obs->sensors[i] = pins_adc(sensor_channels[i]);
+    }
+    obs->encoder_count = 0u;
+    obs->millis = clock_millis();
+}
+
+uint8_t robot_act(uint8_t action)
+{
+    const uint8_t *left;
+    const uint8_t *right;
+    if (action >= ROBOT_ACTION_COUNT) {
+        return TETHER_CODE_OUT_OF_RANGE;
+    }
+    left = wheel_speeds[action / ROBOT_WHEEL_CHOICES];
+    right = wheel_speeds[action % ROBOT_WHEEL_CHOICES];
+    /* Direction before speed, as the wheels kind: a wheel never runs the
+     * new speed the old way. */
+    (void)pins_write(ROBOT_LEFT_DIR_PIN, left[1]);
+    (void)pins_write(ROBOT_RIGHT_DIR_PIN, right[1]);
+    (void)pins_pwm(ROBOT_LEFT_EN_PIN, left[0]);
+    (void)pins_pwm(ROBOT_RIGHT_EN_PIN, right[0]);
+    step_marker();
+    return TETHER_CODE_NONE;
+}
+
 #elif defined(ROBOT_KIND_HBRIDGE)
 
 /* Each wheel's H-bridge has a forward and a backward input (compact-q's
@@ -242,5 +295,5 @@ uint8_t robot_act(uint8_t action)
 }
 
 #else
-#error "the robot header defines none of ROBOT_KIND_WHEELS, _HBRIDGE, _ARM, _QUAD"
+#error "the robot header defines none of ROBOT_KIND_WHEELS, _PWM_WHEELS, _HBRIDGE, _ARM, _QUAD"
 #endif

@@ -1,6 +1,6 @@
 /*
  * robot.h - Observe and Act for the robot whose pin map the build chose
- * (make ROBOT=alice|qbert: robots/<robot>.h, included through ROBOT_HEADER).
+ * (make ROBOT=alice|qbert|qbot|qbot9|epuck: robots/<robot>.h, included through ROBOT_HEADER).
  */
 #ifndef IO_ROBOT_H
 #define IO_ROBOT_H

@@ -3,12 +3,13 @@
 use super::WiredWorld;
 use super::alice::{AlicePins, AliceWired, Maze, MazeKind};
 use super::crawler::{Conditions, CrawlerWorld, Surface};
+use super::epuck::{Arena, EPuckPins, EPuckWired};
 use super::qbot::{Legs, QbotConfig, QbotWired};
 use crate::board::McuKind;
 
 /// The names [`wired_world`] knows, for help texts and error messages.
 pub const WIRED_WORLDS: &[&str] =
-    &["alice-x-maze", "alice-h-maze", "qbert-crawler", "qbot", "qbot9", "qbot9-long-leg"];
+    &["alice-x-maze", "alice-h-maze", "qbert-crawler", "qbot", "qbot9", "qbot9-long-leg", "epuck"];
 
 /// The world called `name`, wired with its default pin map for `mcu`; `seed` drives its noise.
 /// `None` for a name it does not know (see [`WIRED_WORLDS`]).
@@ -25,6 +26,11 @@ pub fn wired_world(name: &str, mcu: McuKind, seed: u64) -> Option<Box<dyn WiredW
         QbotWired::new(&config, seed).ok().map(|w| Box::new(w) as Box<dyn WiredWorld>)
     };
     match name {
+        // The e-puck behind io-server-epuck, in its training arena; the test arena is built with
+        // `EPuckWired::new`.
+        "epuck" => {
+            return Some(Box::new(EPuckWired::new(Arena::training(), EPuckPins::IO_SERVER, seed)));
+        }
         "qbot" => return qbot(5, Legs::Symmetric),
         "qbot9" => return qbot(9, Legs::Symmetric),
         "qbot9-long-leg" => return qbot(9, Legs::LongFrontLeft),

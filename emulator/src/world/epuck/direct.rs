@@ -38,7 +38,7 @@ pub const ACTIONS: usize = MOTOR_CHOICES.len() * MOTOR_CHOICES.len();
 /// Tries at a random start pose before falling back to [`FALLBACK_START`].
 const START_TRIES: usize = 1000;
 /// A pose known to be free in any arena at least 250 mm wide and deep.
-const FALLBACK_START: Vec2 = Vec2::new(125.0, 125.0);
+pub(super) const FALLBACK_START: Vec2 = Vec2::new(125.0, 125.0);
 /// The world's name.
 const NAME: &str = "epuck";
 /// Trials that make equation 7's fitness.
@@ -201,18 +201,25 @@ impl EPuckEnv {
     }
 
     fn random_start(&mut self) -> (Vec2, f64) {
-        let margin = DIAMETER_MM / 2.0 + RANGE_MM;
-        let (w, d) = (self.robot.arena().width, self.robot.arena().depth);
-        for _ in 0..START_TRIES {
-            let rng = self.robot.rng_mut();
-            let p = Vec2::new(rng.unit() * w, rng.unit() * d);
-            let heading = rng.unit() * std::f64::consts::TAU;
-            if self.robot.arena().is_free(p, margin) {
-                return (p, heading);
-            }
-        }
-        (FALLBACK_START, 0.0)
+        random_pose(&mut self.robot)
     }
+}
+
+/// A random free pose for `robot` (at least the sensor range from every wall), drawn from its noise
+/// generator: where a reset puts it, and where the hidden zone goes. The wired world's experimenter
+/// draws with it too, so both worlds see the same starts for a seed.
+pub fn random_pose(robot: &mut EPuck) -> (Vec2, f64) {
+    let margin = DIAMETER_MM / 2.0 + RANGE_MM;
+    let (w, d) = (robot.arena().width, robot.arena().depth);
+    for _ in 0..START_TRIES {
+        let rng = robot.rng_mut();
+        let p = Vec2::new(rng.unit() * w, rng.unit() * d);
+        let heading = rng.unit() * std::f64::consts::TAU;
+        if robot.arena().is_free(p, margin) {
+            return (p, heading);
+        }
+    }
+    (FALLBACK_START, 0.0)
 }
 
 impl Env for EPuckEnv {

@@ -5,13 +5,15 @@
 //!
 //! The files: [`body`] (wheels, the sensors' placement and distance-to-reading curve), [`arena`] (the
 //! walls of both arenas), [`perception`] (the paper's Table 1 levels and the packed state index), [`direct`] (the
-//! [`Env`](crate::world::Env): actions, the reward of equation 9 and the zone, episodes, fitness). Rays and walls come from
+//! [`Env`](crate::world::Env): actions, the reward of equation 9 and the zone, episodes, fitness), [`wired`]
+//! (the same robot behind io-server-epuck on an emulated ATmega328P: PWM wheels, IR readings on the ADC). Rays and walls come from
 //! [`alice::geometry`](crate::world::alice::geometry). Every run is deterministic for its seed.
 
 pub mod arena;
 pub mod body;
 pub mod direct;
 pub mod perception;
+pub mod wired;
 
 pub use arena::Arena;
 pub use body::{EPuck, SENSOR_ANGLES, SENSORS};
@@ -20,6 +22,7 @@ pub use direct::{
     gain, trial_gain,
 };
 pub use perception::{LEVELS, Level, STATES, state_of};
+pub use wired::{EPuckPins, EPuckWired};
 
 #[cfg(test)]
 mod tests;
