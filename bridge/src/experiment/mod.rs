@@ -79,6 +79,7 @@ pub mod curve;
 pub mod defaults;
 pub mod direct;
 pub mod error;
+pub mod epuck_wired;
 pub mod eval;
 pub mod fonts;
 pub mod kinds;

@@ -24,6 +24,7 @@ pub static WORLDS: &[WorldEntry] = &[
     WorldEntry::of::<AliceSpec>(),
     WorldEntry::of::<CrawlerSpec>(),
     WorldEntry::of::<EPuckSpec>(),
+    WorldEntry::of::<super::epuck_wired::EPuckWiredSpec>(),
     WorldEntry::of::<QbotSpec>(),
     WorldEntry::of::<super::qbot_wired::QbotWiredSpec>(),
     WorldEntry::of::<CartPoleSpec>(),
@@ -206,10 +207,24 @@ fn epuck_zone_reward() -> f64 {
     1.0
 }
 
+/// The e-puck's settings an [`EPuckSpec`] names, checked: what the direct and the wired world are built
+/// from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EPuckSettings {
+    /// The arena.
+    pub arena: Arena,
+    /// How equation 9's V counts speed.
+    pub speed: Speed,
+    /// The hidden zone, if any.
+    pub zone: Option<Zone>,
+    /// Steps before an episode is cut (at least 1).
+    pub episode_steps: u64,
+}
+
 impl EPuckSpec {
-    /// The world itself (the registry boxes it; the e-puck's own runners want its fitness).
-    pub fn env(&self, seed: u64) -> Result<EPuckEnv, EnvError> {
-        let bad = |reason: String| EnvError::BadConfig { env: "epuck", reason };
+    /// The settings, checked (`env` names the world in errors).
+    pub fn settings(&self, env: &'static str) -> Result<EPuckSettings, EnvError> {
+        let bad = |reason: String| EnvError::BadConfig { env, reason };
         if self.episode_steps == 0 {
             return Err(bad("episode_steps must be at least 1".into()));
         }
@@ -220,11 +235,23 @@ impl EPuckSpec {
         };
         let arena = Arena::by_name(&self.arena)
             .ok_or_else(|| bad(format!("arena {:?}: use training or test", self.arena)))?;
-        let env = EPuckEnv::in_arena(arena, seed).with_episode_steps(self.episode_steps).with_speed(speed);
-        if self.zone_radius_mm == 0.0 {
-            return Ok(env);
+        let ok = |x: f64| x.is_finite() && x >= 0.0;
+        if !ok(self.zone_radius_mm) || !ok(self.zone_reward) {
+            return Err(bad("the zone's radius and reward must be finite and >= 0".into()));
         }
-        env.with_zone(Zone { radius_mm: self.zone_radius_mm, reward: self.zone_reward })
+        let zone = (self.zone_radius_mm != 0.0)
+            .then_some(Zone { radius_mm: self.zone_radius_mm, reward: self.zone_reward });
+        Ok(EPuckSettings { arena, speed, zone, episode_steps: self.episode_steps })
+    }
+
+    /// The world itself (the registry boxes it; the e-puck's own runners want its fitness).
+    pub fn env(&self, seed: u64) -> Result<EPuckEnv, EnvError> {
+        let s = self.settings("epuck")?;
+        let env = EPuckEnv::in_arena(s.arena, seed).with_episode_steps(s.episode_steps).with_speed(s.speed);
+        match s.zone {
+            None => Ok(env),
+            Some(zone) => env.with_zone(zone),
+        }
     }
 }
 
