@@ -153,7 +153,7 @@ fn learn(env: &mut dyn Env, seed: u64, episodes: usize, tests: usize) -> (f64, f
 #[test]
 fn relational_q_learns_through_the_firmware() {
     const SEED: u64 = 1;
-    const EPISODE_STEPS: u64 = 300;
+    const EPISODE_STEPS: u64 = 1000;
     const EPISODES: usize = 60;
     const TESTS: usize = 10;
     let mut wired = EPuckWiredEnv::new(settings(EPISODE_STEPS), SEED).unwrap();
@@ -168,5 +168,8 @@ fn relational_q_learns_through_the_firmware() {
     );
     assert_eq!(wired.missed_steps(), 0);
     assert!(reward > 2.0 * random_reward, "greedy {reward:.3} a step vs random {random_reward:.3}");
-    assert!(steps >= random_steps, "greedy {steps:.0} steps vs random {random_steps:.0}");
+    // Equation 9's gain: 0.487 a step against 0.178 (seeds 2-4: 0.46-0.49 against 0.18-0.19).
+    // Wall avoidance: seed 1's greedy policy lasts 972 steps of 1000 against random pairs' 763 (seeds
+    // 2-4: 871-1000 against 538-764).
+    assert!(steps > 1.1 * random_steps, "greedy {steps:.0} steps vs random {random_steps:.0}");
 }

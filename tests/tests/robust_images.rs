@@ -17,6 +17,7 @@ robust_images! {
     io_server_qbert: "atmega328p/io-server-qbert.elf", Wire::IoServer(io_server::QBERT);
     io_server_qbot: "atmega328p/io-server-qbot.elf", Wire::IoServer(io_server::QBOT);
     io_server_qbot9: "atmega328p/io-server-qbot9.elf", Wire::IoServer(io_server::QBOT9);
+    io_server_epuck: "atmega328p/io-server-epuck.elf", Wire::IoServer(io_server::EPUCK);
     io_server_firmata: "atmega328p/io-server-firmata.elf", Wire::Firmata;
     crawler_q: "atmega328p/crawler-q.elf", Wire::CrawlerQ;
     compact_q_avr: "atmega328p/compact-q.elf", Wire::CompactQ(compact_q::AVR);

@@ -21,6 +21,8 @@ pub struct IoServerSpec {
     pub byte_cycles: u64,
     /// Voltages on the ADC channels during the run (the channels the pins map has).
     pub volts: &'static [f64],
+    /// The ADC channel of each sensor of an Observation (ROBOT_SENSOR_CHANNELS; wheel robots).
+    pub sensor_channels: &'static [u8],
     /// Full-scale ADC count (1023 for 10 bits).
     pub adc_full: f64,
     /// ADC channels AnalogRead takes (PINS_ADC_CHANNELS); the stream's bad channels start here.
@@ -82,6 +84,7 @@ pub const ALICE: IoServerSpec = IoServerSpec {
     decoder_buf: 64,
     byte_cycles: 1_360,
     volts: &[0.3, 1.1, 2.2, 2.9, 4.1, 4.9],
+    sensor_channels: &[0, 1, 2, 3],
     adc_full: 1023.0,
     adc_channels: 8,
     servo_pins: &[9, 10, 11, 18, 19],
@@ -111,6 +114,7 @@ pub const ALICE_PIC: IoServerSpec = IoServerSpec {
     byte_cycles: 520,
     // AN0..AN4 (RA0-RA3, RA5); AN5..AN7 are RE0-RE2, digital until asked.
     volts: &[0.3, 1.1, 2.2, 2.9, 4.1],
+    sensor_channels: &[0, 1, 2, 3],
     adc_full: 1024.0,
     adc_channels: 8,
     // Port D: none of Alice's pins.
@@ -160,6 +164,20 @@ pub const QBOT: IoServerSpec = IoServerSpec {
 pub const QBOT9: IoServerSpec = IoServerSpec {
     robot: Robot::Quad { positions: 9 },
     ..QBOT
+};
+
+/// io-server-epuck on the ATmega328P (robots/epuck.h, robot.c's PWM-wheels kind): eight IR sensors on
+/// ADC0..ADC7, PWM wheels on D5 / D6 with directions D4 / D7, step marker D8, 25 actions, no encoders;
+/// the stream's servos on D9..D13, none of the robot's pins.
+pub const EPUCK: IoServerSpec = IoServerSpec {
+    robot: Robot::Alice,
+    actions: 25,
+    volts: &[0.3, 1.1, 2.2, 2.9, 4.1, 4.9, 0.7, 3.3],
+    sensor_channels: &[0, 1, 2, 6, 7, 3, 4, 5],
+    servo_pins: &[9, 10, 11, 12, 13],
+    read_pin: 3,
+    encoders: 0,
+    ..ALICE
 };
 
 /// Counter indexes of counters.h past the six ErrorCodes.
@@ -653,9 +671,10 @@ impl IoServer {
                 },
             ) => {
                 {
-                    assert_eq!(sensors.len(), 4);
-                    for (s, v) in sensors.iter().zip(self.spec.volts) {
-                        assert!((f64::from(*s) - counts(*v)).abs() <= 1.0, "IR {s}");
+                    assert_eq!(sensors.len(), self.spec.sensor_channels.len());
+                    for (s, ch) in sensors.iter().zip(self.spec.sensor_channels) {
+                        let v = self.spec.volts[usize::from(*ch)];
+                        assert!((f64::from(*s) - counts(v)).abs() <= 1.0, "IR {s} on ADC{ch}");
                     }
                 }
                 assert_eq!(encoders.len(), self.spec.encoders);
