@@ -371,3 +371,26 @@ fn pic16f877_image_report_with_the_hardware_stack() {
     let bad_symbol = budget(&["--mcu", "pic16f877", hex, "--run", "--until-symbol", "done"]);
     assert!(stderr(&bad_symbol).contains("no label named done (C functions are `_name`)"), "{}", stderr(&bad_symbol));
 }
+
+/// io-server-epuck (firmware/io-server/robots/epuck.h): the Arduino lines of the committed image, as
+/// `avr-size` gives them (text 7,924 + data 48 of flash; data 48 + bss and noinit 361 of RAM).
+#[test]
+fn io_server_epuck_static_lines() {
+    let elf = Path::new(env!("CARGO_MANIFEST_DIR")).join("../firmware/images/atmega328p/io-server-epuck.elf");
+    let text = ok(&budget(&[elf.to_str().unwrap()]));
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("Sketch uses 7,972 bytes (24%) of program storage space. Maximum is 32,256 bytes.")
+    );
+    assert_eq!(
+        lines.next(),
+        Some(
+            "Global variables use 409 bytes (19%) of dynamic memory, leaving 1,639 bytes for local variables. \
+             Maximum is 2,048 bytes."
+        )
+    );
+    let v = json(&budget(&["--json", elf.to_str().unwrap()]));
+    assert_eq!(v["static"]["flash"]["used"], 7_972);
+    assert_eq!(v["static"]["ram"]["used"], 409);
+}
