@@ -16,7 +16,7 @@
 #include <stdint.h>
 
 #include "pic16f877.h"
-#include "fq_exp.c"
+#include "fq_exp.h"
 
 __code uint16_t __at(CONFIG_WORD_ADDR) cfg = TETHER_PIC16F877_CONFIG_DEFAULT;
 

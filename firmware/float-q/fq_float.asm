@@ -26,6 +26,7 @@
         global  ___fsadd, ___fssub, ___fsmul, ___fsdiv, ___fslt
         global  ___uchar2fs, ___schar2fs, ___uint2fs, ___sint2fs
         global  ___fs2uchar, ___fs2schar, ___fs2uint, ___fs2sint
+        global  _fq_exp
 
 ; ---- the one scratch area, shared by every routine (20 bytes in one bank) ----------------------
 fq_fscratch udata
@@ -49,6 +50,13 @@ Q0      res 1   ; ___fsdiv's quotient, ___fsmul's low product bytes
 Q1      res 1
 Q2      res 1
 Q3      res 1
+; _fq_exp's own (it calls the routines above, which use everything before this)
+XX      res 4   ; x, little-endian
+XT      res 4   ; n as a float
+XR      res 4   ; r
+XP      res 4   ; the polynomial
+XN      res 1   ; n
+XW      res 1   ; byte 3 of the last result while b is loaded
 
 fq_float code
 
@@ -749,5 +757,190 @@ sc_full:
         btfsc   SGN, 7
         retlw   0x80
         retlw   0x7F
+
+; ---- exp (fq_exp.h gives the definition; this is it in the routines above) ---------------------
+; Results stay in a's place (W, STK00..STK02) from one operation to the next; b is loaded beside.
+
+; a = the float at f (little-endian)
+LOADA   macro   f
+        movf    f, W
+        movwf   STK02
+        movf    f + 1, W
+        movwf   STK01
+        movf    f + 2, W
+        movwf   STK00
+        movf    f + 3, W
+        endm
+; b = the float at f
+LOADB   macro   f
+        movf    f, W
+        movwf   STK06
+        movf    f + 1, W
+        movwf   STK05
+        movf    f + 2, W
+        movwf   STK04
+        movf    f + 3, W
+        movwf   STK03
+        endm
+; b = the constant k (its IEEE-754 bits), keeping a's W
+LOADK   macro   k
+        movwf   XW
+        movlw   (k) & 0xFF
+        movwf   STK06
+        movlw   ((k) >> 8) & 0xFF
+        movwf   STK05
+        movlw   ((k) >> 16) & 0xFF
+        movwf   STK04
+        movlw   ((k) >> 24) & 0xFF
+        movwf   STK03
+        movf    XW, W
+        endm
+; the float at f = a (a stays, W its byte 3 again)
+STORE   macro   f
+        movwf   f + 3
+        movf    STK00, W
+        movwf   f + 2
+        movf    STK01, W
+        movwf   f + 1
+        movf    STK02, W
+        movwf   f
+        movf    f + 3, W
+        endm
+; b = a (the last result)
+ATOB    macro
+        movwf   STK03
+        movf    STK00, W
+        movwf   STK04
+        movf    STK01, W
+        movwf   STK05
+        movf    STK02, W
+        movwf   STK06
+        endm
+
+K_M87   equ     0xC2AE0000      ; -87
+K_88    equ     0x42B00000      ; 88
+K_LOG2E equ     0x3FB8AA3B      ; log2(e)
+K_HALF  equ     0x3F000000      ; 0.5
+K_MHALF equ     0xBF000000      ; -0.5
+K_LN2HI equ     0x3F318000      ; 0.693359375
+K_LN2LO equ     0xB95E8083      ; -2.12194440e-4
+K_P5    equ     0x39506967      ; 1.9875691500e-4
+K_P4    equ     0x3AB743CE      ; 1.3981999507e-3
+K_P3    equ     0x3C088908      ; 8.3334519073e-3
+K_P2    equ     0x3D2AA9C1      ; 4.1665795894e-2
+K_P1    equ     0x3E2AAAAA      ; 1.6666665459e-1
+K_P0    equ     0x3F000000      ; 5.0000001201e-1 (0.5 in binary32)
+K_ONE   equ     0x3F800000      ; 1
+
+_fq_exp:
+        banksel XX
+        STORE   XX
+        LOADA   XX
+        LOADK   K_M87
+        call    ___fslt         ; x < -87: 0
+        iorlw   0
+        btfss   STATUS, Z
+        goto    exp_zero
+        movlw   (K_88) & 0xFF   ; 88 < x: x = 88
+        movwf   STK02
+        movlw   ((K_88) >> 8) & 0xFF
+        movwf   STK01
+        movlw   ((K_88) >> 16) & 0xFF
+        movwf   STK00
+        LOADB   XX
+        movlw   ((K_88) >> 24) & 0xFF
+        call    ___fslt
+        iorlw   0
+        btfsc   STATUS, Z
+        goto    exp_in
+        movlw   ((K_88) >> 16) & 0xFF
+        movwf   XX + 2
+        movlw   ((K_88) >> 24) & 0xFF
+        movwf   XX + 3
+        clrf    XX + 1
+        clrf    XX
+exp_in:
+        LOADA   XX              ; t = x log2(e)
+        LOADK   K_LOG2E
+        call    ___fsmul
+        movwf   XW
+        btfsc   XW, 7
+        goto    exp_neg
+        LOADK   K_HALF
+        goto    exp_round
+exp_neg:
+        LOADK   K_MHALF
+exp_round:
+        call    ___fsadd        ; t -+ 0.5
+        call    ___fs2schar     ; n
+        movwf   XN
+        call    ___schar2fs     ; t = n
+        STORE   XT
+        LOADK   K_LN2HI
+        call    ___fsmul
+        ATOB
+        LOADA   XX
+        call    ___fssub        ; r = x - t ln2_hi
+        STORE   XR
+        LOADA   XT
+        LOADK   K_LN2LO
+        call    ___fsmul
+        ATOB
+        LOADA   XR
+        call    ___fssub        ; r = r - t ln2_lo
+        STORE   XR
+        LOADK   K_P5            ; Horner, from p = P5 r + P4
+        call    ___fsmul
+        LOADK   K_P4
+        call    ___fsadd
+        call    exp_horner
+        LOADK   K_P3
+        call    ___fsadd
+        call    exp_horner
+        LOADK   K_P2
+        call    ___fsadd
+        call    exp_horner
+        LOADK   K_P1
+        call    ___fsadd
+        call    exp_horner
+        LOADK   K_P0
+        call    ___fsadd
+        STORE   XP
+        LOADA   XR              ; y = p (r r) + r + 1
+        LOADB   XR
+        call    ___fsmul
+        ATOB
+        LOADA   XP
+        call    ___fsmul
+        movwf   XW
+        LOADB   XR
+        movf    XW, W
+        call    ___fsadd
+        LOADK   K_ONE
+        call    ___fsadd
+        movwf   XW              ; y's exponent plus n
+        rlf     STK00, W
+        rlf     XW, W
+        addwf   XN, W
+        btfsc   STATUS, Z
+        goto    exp_zero        ; below the normal range
+        movwf   XT
+        bcf     STK00, 7
+        btfsc   XT, 0
+        bsf     STK00, 7
+        bcf     STATUS, C
+        rrf     XT, W           ; (y > 0: no sign)
+        return
+; a = a * r, keeping W (a's byte 3) across loading b
+exp_horner:
+        movwf   XW
+        LOADB   XR
+        movf    XW, W
+        goto    ___fsmul
+exp_zero:
+        clrf    STK00
+        clrf    STK01
+        clrf    STK02
+        retlw   0
 
         end

@@ -1,6 +1,5 @@
 /* fq_learn.c - float Q-learning with Boltzmann selection (see fq_learn.h). */
-#include <math.h>
-
+#include "fq_exp.h"
 #include "fq_learn.h"
 
 /** gamma, fixed as in the paper. */
@@ -10,8 +9,7 @@
 /** 1 / 65536: a 16-bit draw as a fraction of 1. */
 #define FQ_DRAW_SCALE (1.0f / 65536.0f)
 /** Weights of arguments below this are taken as 0: exp(-80) is 1.8e-35,
- *  nothing next to the best action's 1, and sdcc 4.2.0's expf returns
- *  HUGE_VALF (not 0) for x < -88.7. */
+ *  nothing next to the best action's 1 (fq_exp itself gives 0 below -87). */
 #define FQ_EXP_FLOOR (-80.0f)
 /** Bytes of one action's row (15 floats). */
 #define FQ_ROW_BYTES 60u
@@ -81,7 +79,7 @@ static float weight(float d, float k)
     if (d < FQ_EXP_FLOOR) {
         return 0.0f;
     }
-    return expf(d);
+    return fq_exp(d);
 }
 
 uint8_t cq_select(uint8_t s)

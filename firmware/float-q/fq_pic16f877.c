@@ -14,9 +14,7 @@
 #define CQ_LEARNER_HEADER "fq_learn.h"
 
 #include "fq_learn.c"
-#include "expf.c"
-#include "ldexpf.c"
-#include "errno.c"
+#include "fq_exp.h"
 #include "../compact-q/cq_wire.c"
 #include "../compact-q/hal_pic16f877.c"
 #include "../compact-q/cq_main.c"
