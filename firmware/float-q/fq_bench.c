@@ -1,15 +1,17 @@
 /*
  * fq_bench.c - the float learner alone on the PIC16F877, no protocol, no
  * board layer beyond one pin: what the float learning step costs, for the
- * budget figures of README.md (the whole float-q, fq_pic16f877.c, does not
- * fit the chip; this does).
+ * budget figures of README.md, with float-q's own float helpers
+ * (fq_float.asm) and exp: the committed image float-q-bench (the whole
+ * float-q, fq_pic16f877.c, does not fit the chip's data memory; this does).
  *
  * The loop runs learning steps back to back on states drawn from the PRNG
  * (an obstacle pattern, 15 folded into 7 as cq_main.c does), reward +1 for
  * forward and -1 on the states with the front bit set, beta 0.2, tau 0.5,
  * and toggles RB4 after each step, so the time between two toggles is one
  * update plus one Boltzmann selection (tether budget --run --step-pin RB4
- * --step-mark toggle).
+ * --step-mark toggle); step_done, which toggles it, is where
+ * tests/tests/float_q_bench.rs stops to compare the table with its Rust twin.
  */
 #include <stdint.h>
 
@@ -27,9 +29,12 @@ __code uint16_t __at(CONFIG_WORD_ADDR) cfg = TETHER_PIC16F877_CONFIG_DEFAULT;
 #define BENCH_FRONT 0x01u
 
 #include "fq_learn.c"
-#include "expf.c"
-#include "ldexpf.c"
-#include "errno.c"
+
+/* The test's breakpoint after each step (tests/tests/float_q_bench.rs reads the table there). */
+void step_done(void)
+{
+    PORTB ^= BENCH_MARKER;
+}
 
 void main(void)
 {
@@ -39,6 +44,7 @@ void main(void)
     PORTB = 0u;
     fq_beta_pct = BENCH_BETA_PCT;
     fq_tau_pct = BENCH_TAU_PCT;
+    cq_q_init = 0u; /* sdcc's start-up clears no RAM */
     cq_seed(0x2777u);
     cq_table_init();
     for (;;) {
@@ -55,6 +61,6 @@ void main(void)
         cq_update(x, a, r, y);
         a = cq_select(y);
         x = y;
-        PORTB ^= BENCH_MARKER;
+        step_done();
     }
 }

@@ -1,13 +1,16 @@
 //! float-q (firmware/float-q), the float Q-learning the seed paper 000_2777f31e0e014d2d compares
-//! Compact Q-Learning against, does not fit the PIC16F877 with sdcc 4.2.0 (its Makefile's `check`
-//! shows the failed links). What fits is sdcc's float helpers and expf alone, the committed
-//! `float-q-ops` image: this times each operation one float-q learning step is made of, on the
-//! emulated chip, between two toggles of RB4.
+//! Compact Q-Learning against. With libsdcc's float helpers nothing of it fits the PIC16F877 but
+//! those helpers and expf alone, the committed `float-q-ops` image: this times each operation one
+//! float-q learning step is made of with them, on the emulated chip, between two toggles of RB4
+//! (float_q_ieee.rs times float-q's own helpers), and checks the C learner on the host against
+//! its Rust twin.
 
 use tether_emulator::image::pic14::parse_hex;
 use tether_emulator::pic14::{Pic16f877, Port, RunStop};
 use tether_emulator::power_on_ram::PowerOnRam;
 use tether_tests::repo_root;
+
+mod fq_twin;
 
 /// RB4: the image toggles it between operations.
 const MARKER_BIT: u8 = 4;
@@ -160,22 +163,16 @@ fn float_operations_do_not_depend_on_power_on_ram() {
     }
 }
 
-/// The learner's C source (firmware/float-q/fq_learn.c), which no PIC image runs, built for the
-/// host with the system C compiler and its libm `expf`, and checked against a twin of its
-/// definition here.
+/// The learner's C source (firmware/float-q/fq_learn.c, with fq_exp.c, the C form of the PIC's
+/// exp) built for the host with the system C compiler, and checked against the twin of its
+/// definition (fq_twin); float_q_ieee.rs and float_q_bench.rs check the PIC against the same twin.
 mod host_learner {
     use std::path::PathBuf;
     use std::process::Command;
 
     use tether_tests::repo_root;
 
-    const STATES: usize = 15;
-    const ACTIONS: usize = 3;
-    const GAMMA: f32 = 0.9;
-    const HUNDREDTH: f32 = 0.01;
-    const DRAW_SCALE: f32 = 1.0 / 65536.0;
-    const EXP_FLOOR: f32 = -80.0;
-    const RAND_ZERO_SEED: u16 = 0xACE1;
+    use super::fq_twin::Twin;
 
     fn build() -> PathBuf {
         let dir = repo_root().join("firmware/float-q");
@@ -193,7 +190,7 @@ mod host_learner {
             .arg(&exe)
             .arg(dir.join("test/host_learn.c"))
             .arg(dir.join("fq_learn.c"))
-            .arg("-lm")
+            .arg(dir.join("fq_exp.c"))
             .output()
             .unwrap_or_else(|e| {
                 panic!("no C compiler: running `cc` failed ({e}); install gcc and rerun")
@@ -204,118 +201,6 @@ mod host_learner {
             String::from_utf8_lossy(&out.stderr)
         );
         exe
-    }
-
-    /// fq_learn.c's definition: compact-q's xorshift16, the float update, Boltzmann selection.
-    struct Twin {
-        q: [[f32; ACTIONS]; STATES],
-        rand: u16,
-        beta_pct: u8,
-        tau_pct: u8,
-    }
-
-    impl Twin {
-        fn new(beta_pct: u8, tau_pct: u8, q_init: u8, seed: u16) -> Self {
-            Self {
-                q: [[f32::from(q_init); ACTIONS]; STATES],
-                rand: if seed == 0 { RAND_ZERO_SEED } else { seed },
-                beta_pct,
-                tau_pct,
-            }
-        }
-
-        fn next(&mut self) -> u16 {
-            let mut x = self.rand;
-            x ^= x << 7;
-            x ^= x >> 9;
-            x ^= x << 8;
-            self.rand = x;
-            x
-        }
-
-        fn max(row: &[f32; ACTIONS]) -> f32 {
-            let mut m = row[0];
-            for &v in &row[1..] {
-                if v > m {
-                    m = v;
-                }
-            }
-            m
-        }
-
-        fn greedy(&self, s: usize) -> usize {
-            let row = &self.q[s];
-            let mut best = 0;
-            let mut v = row[0];
-            for (a, &q) in row.iter().enumerate().skip(1) {
-                if q > v {
-                    best = a;
-                    v = q;
-                }
-            }
-            best
-        }
-
-        fn weight(d: f32, k: f32) -> f32 {
-            let d = d * k;
-            if d < EXP_FLOOR { 0.0 } else { d.exp() }
-        }
-
-        fn select(&mut self, s: usize) -> usize {
-            if self.tau_pct == 0 {
-                return self.greedy(s);
-            }
-            let row = self.q[s];
-            let m = Self::max(&row);
-            let k = 100.0 / f32::from(self.tau_pct);
-            let w0 = Self::weight(row[0] - m, k);
-            let w1 = Self::weight(row[1] - m, k);
-            let u = f32::from(self.next()) * DRAW_SCALE * (w0 + w1 + Self::weight(row[2] - m, k));
-            if u < w0 {
-                0
-            } else if u < w0 + w1 {
-                1
-            } else {
-                2
-            }
-        }
-
-        fn update(&mut self, x: usize, a: usize, r: i8, y: usize) {
-            let v = Self::max(&self.q[y]);
-            let q = self.q[x][a];
-            let step = f32::from(self.beta_pct) * HUNDREDTH * (f32::from(r) + GAMMA * v - q);
-            self.q[x][a] = q + step;
-        }
-
-        /// host_learn.c's loop; returns the table bytes and the selection counts.
-        fn run(&mut self, steps: usize) -> (Vec<u8>, [u64; ACTIONS]) {
-            let (mut x, mut a) = (0usize, 0usize);
-            let mut count = [0u64; ACTIONS];
-            for _ in 0..steps {
-                let mut y = usize::from(self.next() & 0x0F);
-                if y == 15 {
-                    y = 7;
-                }
-                let r: i8 = if y & 1 != 0 {
-                    -1
-                } else if a == 0 {
-                    1
-                } else {
-                    0
-                };
-                self.update(x, a, r, y);
-                a = self.select(y);
-                count[a] += 1;
-                x = y;
-            }
-            let bytes = self
-                .q
-                .iter()
-                .flatten()
-                .flat_map(|v| v.to_le_bytes())
-                .collect();
-            (bytes, count)
-        }
     }
 
     fn run_c(

@@ -123,7 +123,11 @@ impl Device {
         self.board.push_uart_input(&bytes);
         let limit = self.board.cycles() + PASS_CYCLES;
         let stop = self.board.run_until_pc(self.done, limit).expect("runs");
-        assert_eq!(stop, RunStop::PcReached, "no pass done for a = {a:e}, b = {b:e}");
+        assert_eq!(
+            stop,
+            RunStop::PcReached,
+            "no pass done for a = {a:e}, b = {b:e}"
+        );
         let marks: Vec<u64> = self
             .board
             .pin_changes()
@@ -322,7 +326,13 @@ fn check(a: f32, b: f32, got: &Results) -> usize {
         div: got.div,
         ..want
     };
-    assert_eq!(*got, exact, "a = {a:e} ({:#010x}), b = {b:e} ({:#010x})", a.to_bits(), b.to_bits());
+    assert_eq!(
+        *got,
+        exact,
+        "a = {a:e} ({:#010x}), b = {b:e} ({:#010x})",
+        a.to_bits(),
+        b.to_bits()
+    );
     flushed
 }
 
@@ -331,7 +341,12 @@ fn float_helpers_match_rust_f32_bit_for_bit() {
     let mut dev = Device::new();
     // The operands sdcc's helpers were timed on (float-q-ops: 0.9 and 1.7, expf of -0.35, -3, -20):
     // the cycles beside sdcc's, in docs/REPRODUCTION.md's Table 1.
-    let fixed = [(0.9f32, 1.7f32), (-0.35, 20.0), (-3.0, -1.0), (-20.0, 300.0)];
+    let fixed = [
+        (0.9f32, 1.7f32),
+        (-0.35, 20.0),
+        (-3.0, -1.0),
+        (-20.0, 300.0),
+    ];
     let mut cycles: Vec<Vec<u64>> = vec![Vec::new(); OPS.len()];
     let mut printed = Vec::new();
     let mut rng = Rng::new(SEED);
@@ -344,7 +359,11 @@ fn float_helpers_match_rust_f32_bit_for_bit() {
         let pass = &marks[..];
         assert_eq!(pass.len(), MARKS_PER_PASS, "toggles of one pass");
         let base = pass[1] - pass[0];
-        let cost: Vec<u64> = pass.windows(2).skip(1).map(|w| w[1] - w[0] - base).collect();
+        let cost: Vec<u64> = pass
+            .windows(2)
+            .skip(1)
+            .map(|w| w[1] - w[0] - base)
+            .collect();
         if i < fixed.len() {
             printed.push((a, b, cost.clone()));
         }
@@ -371,10 +390,21 @@ fn float_helpers_match_rust_f32_bit_for_bit() {
     println!("  over all pairs: min / median / max");
     for (name, v) in OPS.iter().zip(&mut cycles) {
         v.sort_unstable();
-        println!("    {name:28} {:>6} {:>6} {:>6}", v[0], v[v.len() / 2], v[v.len() - 1]);
+        println!(
+            "    {name:28} {:>6} {:>6} {:>6}",
+            v[0],
+            v[v.len() / 2],
+            v[v.len() - 1]
+        );
     }
-    println!("  hardware stack peak {} of {HW_STACK_LEVELS}", report.peak_depth);
-    assert!(report.peak_depth <= 3, "helpers are leaves: main, fq_exp, helper");
+    println!(
+        "  hardware stack peak {} of {HW_STACK_LEVELS}",
+        report.peak_depth
+    );
+    assert!(
+        report.peak_depth <= 3,
+        "helpers are leaves: main, fq_exp, helper"
+    );
 }
 
 #[test]
@@ -394,7 +424,10 @@ fn exp_twin_against_f64() {
             worst = (err, x);
         }
     }
-    println!("fq_exp against f64 exp over [-87, 10]: at most {:.3} ulp (at x = {})", worst.0, worst.1);
+    println!(
+        "fq_exp against f64 exp over [-87, 10]: at most {:.3} ulp (at x = {})",
+        worst.0, worst.1
+    );
     assert!(worst.0 < EXP_MAX_ULP, "{worst:?}");
     assert_eq!(fq_exp(-87.5), 0.0);
     assert_eq!(fq_exp(0.0), 1.0);

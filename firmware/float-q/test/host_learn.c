@@ -1,7 +1,7 @@
 /*
  * host_learn.c - fq_learn.c on the host, for tests/tests/float_q.rs: the
- * learner that no PIC image runs (float-q does not fit the chip) checked
- * against a Rust twin of its definition.
+ * learner checked against a Rust twin of its definition (tests/tests/fq_twin,
+ * which float_q_bench.rs also checks the PIC's float-q-bench against).
  *
  *   host_learn <beta_pct> <tau_pct> <q_init> <seed> <steps>
  *
@@ -9,8 +9,8 @@
  * obstacle pattern with 15 folded into 7; reward -1 when the front bit is
  * set, else +1 after forward, else 0), then prints one line of the 180
  * table bytes as QTableRead gives them (cq_table_byte) in hex, and one line
- * of how often each action was selected.  Built with cc -std=c99, linked
- * with the host's libm expf.
+ * of how often each action was selected.  Built with cc -std=c99 with
+ * fq_exp.c (the C form of fq_float.asm's exp).
  */
 #include <stdio.h>
 #include <stdlib.h>
