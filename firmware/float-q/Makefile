@@ -1,21 +1,26 @@
 # firmware/float-q: the float Q-learning the seed paper 000_2777f31e0e014d2d compares Compact
-# Q-Learning against, on compact-q's main loop, wire path and board layer (PIC16F877 only).
+# Q-Learning against, on compact-q's main loop, wire path and board layer (PIC16F877 only), with its
+# own IEEE-754 binary32 helpers and exp (fq_float.asm) in place of libsdcc's and sdcc's expf.
 #
-# It does not fit the PIC16F877 with sdcc 4.2.0's pic14 port (README.md): gplink finds no room for
-# its data nor for its code, nor for the learner alone (fq_bench.c). What does fit, and is committed,
-# is fq_ops.c: sdcc's float helpers and expf alone, timed one by one (tests/tests/float_q.rs).
+# The learner alone fits (fq_bench.c, image float-q-bench); the whole program (fq_pic16f877.c) still
+# does not: its code fits, its data does not (README.md, "What it needs").
 #
-#   make ops     ../images/pic16f877/float-q-ops.{hex,cod,map}
-#   make fit     compile fq_pic16f877.c (the whole program) and fq_bench.c (the learner alone), try
-#                to link each for the chip, and link each against an oversized copy of the linker
-#                script (four more data banks, three more code pages: big.lkr) to say what it needs
-#   make check   float-q-ops.hex rebuilt byte for byte, and both links still failing for want of
-#                memory (if a change makes one fit, build its image and commit it instead: the
-#                check then says so)
+#   make ops     ../images/pic16f877/float-q-ops.{hex,cod,map}: libsdcc's float helpers and sdcc's
+#                expf alone, timed one by one (the comparison)
+#   make ieee    ../images/pic16f877/float-q-ieee.{hex,cod,map}: fq_float.asm checked against Rust's
+#                f32 (fq_check.c, tests/tests/float_q_ieee.rs)
+#   make bench   ../images/pic16f877/float-q-bench.{hex,cod,map}: the learner alone on fq_float.asm
+#                (fq_bench.c, tests/tests/float_q_bench.rs)
+#   make fit     compile fq_pic16f877.c (the whole program), try to link it for the chip, and link it
+#                against an oversized copy of the linker script (four more data banks, three more
+#                code pages: big.lkr) to say what it needs
+#   make check   the three images rebuilt byte for byte, and the whole program still failing to link
+#                for want of memory (if a change makes it fit, build its image and commit it instead:
+#                the check then says so)
 #
-# expf, ldexpf and errno are sdcc 4.2.0's own library sources (the cached pic14 build has no libm):
-# SDCC_LIBSRC, Debian's sdcc-libraries 4.2.0 (a dependency of the sdcc package that the cache's
-# sdcpp comes from; device/lib of the same source package the cache is built from).
+# fq_ops.c's expf, ldexpf and errno are sdcc 4.2.0's own library sources (the cached pic14 build has
+# no libm): SDCC_LIBSRC, Debian's sdcc-libraries 4.2.0 (a dependency of the sdcc package that the
+# cache's sdcpp comes from; device/lib of the same source package the cache is built from).
 TETHER_SDCC_PIC14_DIR ?= $(HOME)/.cache/tether/sdcc-pic14
 SDCC   := $(TETHER_SDCC_PIC14_DIR)/bin/sdcc
 P14LIB := $(TETHER_SDCC_PIC14_DIR)/share/sdcc/lib/pic14
@@ -26,11 +31,12 @@ IMAGES ?= ../images
 BUILD ?= ../build/float-q
 ABS_IMAGES = $(abspath $(IMAGES))
 ABS_BUILD = $(abspath $(BUILD))
-UNITS = fq_pic16f877 fq_bench
+UNITS = fq_pic16f877
 SDCC_FLAGS = -mpic14 -p16f877 --std-c99 --no-warn-non-free -I../pic14 -I. -I$(SDCC_LIBSRC)
 
-.PHONY: all ops fit check clean
-all: ops
+.PHONY: all ops ieee bench fit check clean
+all: ops ieee bench
+IMAGES_BUILT = float-q-ops float-q-ieee float-q-bench
 
 # As compact-q's PIC build: the object in the build folder, the link inside it, then copied.
 ops: fq_ops.c Makefile ../pic14/pic16f877.h
@@ -41,12 +47,32 @@ ops: fq_ops.c Makefile ../pic14/pic16f877.h
 	cp $(ABS_BUILD)/ops/float-q-ops.hex $(ABS_BUILD)/ops/float-q-ops.cod \
 	  $(ABS_BUILD)/ops/float-q-ops.map $(ABS_IMAGES)/pic16f877/
 
+# fq_float.asm assembled, then linked before libsdcc (whose float helpers it replaces: gplink then
+# takes none of them from the library).
+$(ABS_BUILD)/fq_float.o: fq_float.asm Makefile
+	mkdir -p $(ABS_BUILD)
+	gpasm -c fq_float.asm -o $(ABS_BUILD)/fq_float.o
+
+# make -s ieee / bench: as ops, one program with fq_float.o.
+ieee: fq_check.c fq_exp.h $(ABS_BUILD)/fq_float.o Makefile ../pic14/pic16f877.h
+	$(MAKE) --no-print-directory link_one UNIT=fq_check NAME=float-q-ieee
+bench: fq_bench.c fq_learn.c fq_learn.h fq_exp.h $(ABS_BUILD)/fq_float.o Makefile ../pic14/pic16f877.h
+	$(MAKE) --no-print-directory link_one UNIT=fq_bench NAME=float-q-bench
+link_one:
+	mkdir -p $(ABS_BUILD)/$(NAME) $(ABS_IMAGES)/pic16f877
+	$(SDCC) $(SDCC_FLAGS) -c $(UNIT).c -o $(ABS_BUILD)/$(NAME)/$(UNIT).o
+	cp $(ABS_BUILD)/fq_float.o $(ABS_BUILD)/$(NAME)/fq_float.o
+	cd $(ABS_BUILD)/$(NAME) && gplink -q -m -s $(LKR) -o $(NAME).hex $(UNIT).o fq_float.o \
+	  $(P14LIB)/libsdcc.lib $(P14LIB)/pic16f877.lib
+	cp $(ABS_BUILD)/$(NAME)/$(NAME).hex $(ABS_BUILD)/$(NAME)/$(NAME).cod \
+	  $(ABS_BUILD)/$(NAME)/$(NAME).map $(ABS_IMAGES)/pic16f877/
+
 # Data: every `res` of the module's udata sections plus its 16-byte sharebank; code: its
 # executable sections (2 bytes a word), as gpvo lists them.
 BIG_BANKS = DATABANK NAME=gpr3 START=0x190 END=0x1EF\nDATABANK NAME=gprx START=0x220 END=0x26F\nDATABANK NAME=gpry START=0x2A0 END=0x2EF\nDATABANK NAME=gprz START=0x320 END=0x36F\nDATABANK NAME=gprw START=0x3A0 END=0x3EF\nDATABANK NAME=gprv START=0x420 END=0x46F
 BIG_PAGES = CODEPAGE NAME=page3 START=0x1800 END=0x1FFF\nCODEPAGE NAME=pagex START=0x2800 END=0x2FFF\nCODEPAGE NAME=pagey START=0x3000 END=0x37FF\nCODEPAGE NAME=pagez START=0x3800 END=0x3FFF
 
-fit:
+fit: $(ABS_BUILD)/fq_float.o
 	@mkdir -p $(ABS_BUILD)
 	@sed -e 's/^DATABANK   NAME=gpr3 .*/$(BIG_BANKS)/' -e 's/^CODEPAGE   NAME=page3 .*/$(BIG_PAGES)/' \
 	  $(LKR) >$(ABS_BUILD)/big.lkr
@@ -55,20 +81,20 @@ fit:
 	  gpvo $(ABS_BUILD)/$$u.o | awk -v u=$$u '/^Name/{n=$$2} /^Size of Section/{s=$$4} \
 	    /Executable code/{c+=s} /Uninitialized data/{d+=s} \
 	    END{printf "%s: the module alone needs %d bytes of data (of 368) and %d words of code (of 8192), before libsdcc\n", u, d, c/2}'; \
-	  if (cd $(ABS_BUILD) && gplink -m -s $(LKR) -o $$u.hex $$u.o $(P14LIB)/libsdcc.lib \
+	  if (cd $(ABS_BUILD) && gplink -m -s $(LKR) -o $$u.hex $$u.o fq_float.o $(P14LIB)/libsdcc.lib \
 	      $(P14LIB)/pic16f877.lib) >$(ABS_BUILD)/$$u.link 2>&1; then echo "$$u: LINKED ($(ABS_BUILD)/$$u.hex)"; \
 	  else echo "$$u: does not link:"; sed 's/^/  /' $(ABS_BUILD)/$$u.link; fi; \
-	  (cd $(ABS_BUILD) && gplink -m -s big.lkr -o $$u-big.hex $$u.o $(P14LIB)/libsdcc.lib \
+	  (cd $(ABS_BUILD) && gplink -m -s big.lkr -o $$u-big.hex $$u.o fq_float.o $(P14LIB)/libsdcc.lib \
 	      $(P14LIB)/pic16f877.lib >/dev/null 2>&1) || { echo "$$u: no link even with big.lkr"; exit 2; }; \
 	  echo "$$u: linked with big.lkr, it $$(python3 mapsum.py $(ABS_BUILD)/$$u-big.map $$u)"; \
 	done
 
 check:
 	@t=$$(mktemp -d); \
-	$(MAKE) -s --no-print-directory ops IMAGES=$$t/images BUILD=$$t/build >/dev/null || { rm -rf $$t; exit 1; }; \
-	f=pic16f877/float-q-ops.hex; \
-	if cmp -s $$t/images/$$f $(IMAGES)/$$f; then echo "same: $$f"; s=0; \
-	else echo "DIFFERS from its sources: $(IMAGES)/$$f (run make -C firmware/float-q ops)"; s=1; fi; \
+	$(MAKE) -s --no-print-directory all IMAGES=$$t/images BUILD=$$t/build >/dev/null || { rm -rf $$t; exit 1; }; \
+	s=0; for n in $(IMAGES_BUILT); do f=pic16f877/$$n.hex; \
+	if cmp -s $$t/images/$$f $(IMAGES)/$$f; then echo "same: $$f"; \
+	else echo "DIFFERS from its sources: $(IMAGES)/$$f (run make -C firmware/float-q all)"; s=1; fi; done; \
 	rm -rf $$t; [ $$s = 0 ]
 	@mkdir -p $(ABS_BUILD); $(MAKE) -s --no-print-directory fit BUILD=$(BUILD) | tee $(ABS_BUILD)/fit.txt; \
 	s=0; for u in $(UNITS); do \
@@ -76,7 +102,7 @@ check:
 	    echo "$$u now fits the chip: commit its image (README.md) and make this check compare it"; s=1; \
 	  elif ! grep -A3 "^$$u: does not link" $(ABS_BUILD)/fit.txt | grep -q "No target memory available"; then \
 	    echo "$$u fails to link for another reason than memory"; s=1; fi; \
-	done; rm -f $(ABS_BUILD)/fit.txt; [ $$s = 0 ] && echo "as documented: neither fits the PIC16F877"; exit $$s
+	done; rm -f $(ABS_BUILD)/fit.txt; [ $$s = 0 ] && echo "as documented: the whole float-q does not fit the PIC16F877's data memory"; exit $$s
 
 clean:
 	rm -rf $(ABS_BUILD)
