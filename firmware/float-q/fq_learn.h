@@ -11,7 +11,8 @@
  *   update      Q(x, a) += beta (r + gamma max_b Q(y, b) - Q(x, a)),
  *               gamma = 0.9 (FQ_GAMMA, fixed as in the paper)
  *   selection   Boltzmann: P(a | x) = exp(Q(x, a) / tau) / sum_b exp(Q(x, b) / tau),
- *               computed as exp((Q(x, a) - max_b Q(x, b)) / tau) with sdcc's expf
+ *               computed as exp((Q(x, a) - max_b Q(x, b)) / tau) with fq_exp
+ *               (fq_exp.h; fq_float.asm on the PIC)
  *   exploit     the first action with the largest Q(x, a)
  *   PRNG        compact-q's xorshift16 (7, 9, 8), the same definition
  *

@@ -6,10 +6,10 @@
  * The learner is this folder's; the wire path, the board layer and the main
  * loop are compact-q's own sources, compiled from ../compact-q unchanged:
  * CQ_LEARNER_HEADER makes cq_main.c include fq_learn.h (learner interface,
- * EEPROM layout, name) in place of cq_learn.h and cq_eeprom.h.  expf and the
- * ldexpf and errno it needs are sdcc 4.2.0's own library sources (device/lib,
- * Debian's sdcc-libraries: /usr/share/sdcc/lib/src), as the cached pic14
- * build ships no libm; the Makefile puts that folder on the include path.
+ * EEPROM layout, name) in place of cq_learn.h and cq_eeprom.h.  The float
+ * helpers and fq_exp are fq_float.asm's, linked beside this module (before
+ * libsdcc, whose float helpers they replace).  Its code fits the chip, its
+ * data does not (README.md, "What it needs").
  */
 #define CQ_LEARNER_HEADER "fq_learn.h"
 
