@@ -11,6 +11,10 @@ use tether_emulator::pic14::{Pic16f877, Port, RunStop};
 use tether_emulator::rng::Rng;
 use tether_tests::repo_root;
 
+mod fq_twin;
+
+use fq_twin::fq_exp;
+
 /// RB4: the image toggles it before the first operation and after each.
 const MARKER_BIT: u8 = 4;
 /// The operations between toggles, in the image's order (fq_check.c).
@@ -161,46 +165,6 @@ impl Device {
         };
         (r, marks)
     }
-}
-
-/// fq_exp.c's definition in f32 operations, the same ones in the same order (fq_exp.h).
-fn fq_exp(x: f32) -> f32 {
-    const MIN: f32 = -87.0;
-    const MAX: f32 = 88.0;
-    const LOG2E: f32 = std::f32::consts::LOG2_E;
-    const LN2_HI: f32 = 0.693_359_4;
-    const LN2_LO: f32 = -2.121_944_4e-4;
-    const P: [f32; 6] = [
-        1.987_569_1e-4,
-        1.398_199_9e-3,
-        8.333_452e-3,
-        4.166_579_6e-2,
-        1.666_666_5e-1,
-        5.000_000_1e-1,
-    ];
-    if x < MIN {
-        return 0.0;
-    }
-    let x = if x > MAX { MAX } else { x };
-    let t = x * LOG2E;
-    let t = if t < 0.0 { t - 0.5 } else { t + 0.5 };
-    let n = t as i8;
-    let t = f32::from(n);
-    let r = x - t * LN2_HI;
-    let r = r - t * LN2_LO;
-    let mut p = P[0] * r + P[1];
-    for c in &P[2..] {
-        p = p * r + c;
-    }
-    let y = p * (r * r) + r;
-    let y = y + 1.0;
-    let bits = y.to_bits();
-    let e = ((bits >> 23) & 0xFF) as u8;
-    let e = e.wrapping_add(n as u8);
-    if e == 0 {
-        return 0.0;
-    }
-    f32::from_bits((bits & !(0xFF << 23)) | (u32::from(e) << 23))
 }
 
 /// The device flushes subnormal results to zero: where f32 gives one (or the smallest normal,

@@ -26,7 +26,8 @@ pub fn fq_exp(x: f32) -> f32 {
         8.333_452e-3,
         4.166_579_6e-2,
         1.666_666_5e-1,
-        5.000_000_1e-1,
+        // Cephes' 5.0000001201e-1, which is 0.5 in binary32.
+        0.5,
     ];
     const EXP_SHIFT: u32 = 23;
     const EXP_MASK: u32 = 0xFF;
