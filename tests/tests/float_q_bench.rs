@@ -143,3 +143,101 @@ fn the_learner_does_not_depend_on_power_on_ram() {
         run(ram);
     }
 }
+
+/// Steps gpsim runs for its second opinion (a `run` to the `step_done` breakpoint each).
+const GPSIM_STEPS: usize = 300;
+
+/// gpsim 0.31 on the committed image's .cod, `steps` times to `step_done`: (cycles, RAM by address).
+fn gpsim_steps(steps: usize) -> (u64, std::collections::HashMap<u16, u8>) {
+    let cod = repo_root().join("firmware/images/pic16f877/float-q-bench.cod");
+    let script = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("float_q_bench.stc");
+    let mut s = format!("load {}\nbreak e _step_done\n", cod.display());
+    s.push_str(&"run\n".repeat(steps));
+    s.push_str("cycles\ndump\nquit\n");
+    std::fs::write(&script, s).expect("the gpsim script");
+    let out = std::process::Command::new("gpsim")
+        .arg("-i")
+        .arg("-c")
+        .arg(&script)
+        .output()
+        .expect("gpsim runs (installed?)");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        text.matches("Hit a Breakpoint").count(),
+        steps,
+        "gpsim reached step_done {steps} times"
+    );
+    // "**gpsim> 326477 = 0x0004FB4D" is the cycles command's answer.
+    let cycles = text
+        .lines()
+        .find_map(|l| {
+            let rest = l.split("**gpsim> ").nth(1)?;
+            let (n, hex) = rest.split_once(" = 0x")?;
+            u64::from_str_radix(hex.trim(), 16)
+                .ok()
+                .filter(|_| n.parse::<u64>().is_ok())
+        })
+        .expect("gpsim's cycle count");
+    // The dump: "0020:  cc cc 4c be ..." 16 registers a line, "--" where none is.
+    let mut ram = std::collections::HashMap::new();
+    for line in text.lines() {
+        let Some((addr, rest)) = line.split_once(":  ") else {
+            continue;
+        };
+        let Ok(base) = u16::from_str_radix(addr.trim(), 16) else {
+            continue;
+        };
+        for (i, b) in rest.split_whitespace().take(16).enumerate() {
+            if let Ok(v) = u8::from_str_radix(b, 16) {
+                ram.insert(base + i as u16, v);
+            }
+        }
+    }
+    (cycles, ram)
+}
+
+#[test]
+#[ignore = "oracle: gpsim"]
+fn gpsim_agrees_on_the_table_and_the_cycles() {
+    let hex = repo_root().join("firmware/images/pic16f877/float-q-bench.hex");
+    let img = parse_hex(&std::fs::read(&hex).expect("the image")).expect("the image parses");
+    let map = std::fs::read_to_string(hex.with_extension("map")).expect("the map");
+    let done = symbol(&map, "_step_done", "program");
+    let rows = [
+        symbol(&map, "_fq_q0", "data"),
+        symbol(&map, "_fq_q1", "data"),
+        symbol(&map, "_fq_q2", "data"),
+    ];
+    let mut board = Pic16f877::new();
+    board.load_flash(&img.words).expect("the image fits");
+    board.set_config(img.config.expect("a configuration word"));
+    for step in 1..=GPSIM_STEPS {
+        if step > 1 {
+            board.run_for(1).expect("runs");
+        }
+        let limit = board.cycles() + STEP_LIMIT;
+        assert_eq!(
+            board.run_until_pc(done, limit).expect("runs"),
+            RunStop::PcReached
+        );
+    }
+    let (g_cycles, g_ram) = gpsim_steps(GPSIM_STEPS);
+    let ours = device_table(&board, &rows);
+    let theirs: [[u32; ACTIONS]; STATES] = std::array::from_fn(|s| {
+        std::array::from_fn(|a| {
+            let at = rows[a] + 4 * s as u16;
+            u32::from_le_bytes(std::array::from_fn(|i| g_ram[&(at + i as u16)]))
+        })
+    });
+    println!(
+        "after {GPSIM_STEPS} steps: tether {} cycles, gpsim {g_cycles}; tables equal: {}",
+        board.cycles(),
+        ours == theirs
+    );
+    assert_eq!(ours, theirs, "the table in tether's emulator and in gpsim");
+    assert_eq!(
+        board.cycles(),
+        g_cycles,
+        "cycles to the {GPSIM_STEPS}th step_done"
+    );
+}
