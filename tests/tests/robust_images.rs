@@ -24,4 +24,5 @@ robust_images! {
     #[ignore = "firmware: the PIC io-server's clock falls 65,536 us behind now and then (io_server_pic.rs, device_time_never_goes_back_while_servos_change)"]
     io_server_alice_pic: "pic16f877/io-server-alice.hex", Wire::IoServer(io_server::ALICE_PIC);
     float_q_ops_pic: "pic16f877/float-q-ops.hex", Wire::Quiet(quiet::FLOAT_Q_OPS);
+    float_q_bench_pic: "pic16f877/float-q-bench.hex", Wire::Quiet(quiet::FLOAT_Q_BENCH);
 }

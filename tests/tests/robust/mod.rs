@@ -82,7 +82,7 @@ pub fn run(image: &str, wire: Wire) {
         Wire::Firmata => firmata::drive(chip, frames, seed),
         Wire::Quiet(spec) => {
             let mut chip = chip;
-            let s = quiet::drive(&mut chip, &spec, frames, seed);
+            let s = quiet::drive(&mut chip, Chip::load(image), &spec, frames, seed);
             (chip, s)
         }
     };

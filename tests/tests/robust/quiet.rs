@@ -1,9 +1,12 @@
-//! Images that take no input: float-q-ops (firmware/float-q/fq_ops.c) never enables its USART and reads
-//! no pin; it times sdcc's float helpers and `expf` between toggles of a marker pin, for ever. What it
-//! does take is nothing, so what is tested is that nothing from outside changes it: while a hostile
-//! stream arrives on RX (random bytes and frames, at 19200 baud) and every input pin and ADC channel is
-//! driven with random levels and voltages, the time between consecutive marker toggles repeats exactly,
-//! loop after loop, and the chip never resets, overflows its hardware stack or stores outside its data.
+//! Images that take no input: float-q-ops (firmware/float-q/fq_ops.c) and float-q-bench (fq_bench.c)
+//! never enable their USART and read no pin; the first times sdcc's float helpers and `expf` between
+//! toggles of a marker pin, for ever, the second runs float learning steps back to back, toggling the
+//! marker after each. What they take is nothing, so what is tested is that nothing from outside changes
+//! them: while a hostile stream arrives on RX (random bytes and frames, at 19200 baud) and every input pin
+//! and ADC channel is driven with random levels and voltages, the time between consecutive marker
+//! toggles repeats exactly, loop after loop (float-q-ops), or every toggle comes at the cycle it comes at
+//! in an undisturbed run of the same image (float-q-bench, whose steps differ from one another), and the
+//! chip never resets, overflows its hardware stack or stores outside its data.
 
 use tether_emulator::board::{Pin, PinEdge, PortName};
 use tether_emulator::rng::Rng;
@@ -15,7 +18,7 @@ use super::chip::Chip;
 pub struct QuietSpec {
     /// The marker pin it toggles.
     pub marker: Pin,
-    /// Toggles in one loop of its program.
+    /// Toggles in one loop of its program; 0: no loop repeats, compare with an undisturbed run.
     pub toggles_per_loop: usize,
     /// Cycles of one byte of line noise (the UART's rate were it on).
     pub byte_cycles: u64,
@@ -43,8 +46,24 @@ pub const FLOAT_Q_OPS: QuietSpec = QuietSpec {
     adc_channels: 8,
 };
 
-/// Feeds `frames` pieces of noise while watching the marker; returns what to print.
-pub fn drive(chip: &mut Chip, spec: &QuietSpec, frames: u64, seed: u64) -> String {
+/// float-q-bench: RB4 toggled after each learning step (fq_bench.c's `step_done`).
+pub const FLOAT_Q_BENCH: QuietSpec = QuietSpec {
+    toggles_per_loop: 0,
+    ..FLOAT_Q_OPS
+};
+
+/// Feeds `frames` pieces of noise while watching the marker; returns what to print. `reference` is
+/// the same image left alone, run alongside when the spec has no repeating loop.
+pub fn drive(
+    chip: &mut Chip,
+    mut reference: Chip,
+    spec: &QuietSpec,
+    frames: u64,
+    seed: u64,
+) -> String {
+    if spec.toggles_per_loop == 0 {
+        return drive_against(chip, &mut reference, spec, frames, seed);
+    }
     let mut rng = Rng::new(seed);
     let mut edges: Vec<PinEdge> = Vec::new();
     // Start-up, then the watches.
@@ -106,5 +125,75 @@ pub fn drive(chip: &mut Chip, spec: &QuietSpec, frames: u64, seed: u64) -> Strin
         spec.inputs.len(),
         spec.adc_channels,
         reference.unwrap_or_default()
+    )
+}
+
+/// As [`drive`], each marker toggle compared with `reference`'s, which gets no input.
+fn drive_against(
+    chip: &mut Chip,
+    reference: &mut Chip,
+    spec: &QuietSpec,
+    frames: u64,
+    seed: u64,
+) -> String {
+    let mut rng = Rng::new(seed);
+    let mut edges: Vec<PinEdge> = Vec::new();
+    let mut want: Vec<PinEdge> = Vec::new();
+    let hz = chip.board().cycle_hz();
+    chip.run_until(hz / 10);
+    reference.run_until(hz / 10);
+    chip.board().drain_pin_edges(&mut edges);
+    reference.board().drain_pin_edges(&mut want);
+    chip.arm_watches();
+    edges.clear();
+    want.clear();
+    let mut toggles = 0u64;
+    let mut bytes = 0u64;
+    for unit in 0..frames {
+        let n = 1 + rng.below(40) as usize;
+        let mut noise: Vec<u8> = (0..n).map(|_| rng.next_u64() as u8).collect();
+        noise.push(0);
+        bytes += noise.len() as u64;
+        chip.board().push_uart_input(&noise);
+        let pin = spec.inputs[rng.below(spec.inputs.len() as u64) as usize];
+        chip.board()
+            .set_pin(pin, rng.below(2) == 0)
+            .expect("an input pin");
+        let ch = rng.below(u64::from(spec.adc_channels)) as u8;
+        chip.board()
+            .set_adc_voltage(ch, rng.unit() * 5.0)
+            .expect("an ADC channel");
+        let end = chip.cycles() + noise.len() as u64 * spec.byte_cycles;
+        chip.run_until(end);
+        reference.run_until(end);
+        edges.clear();
+        want.clear();
+        chip.board().drain_pin_edges(&mut edges);
+        reference.board().drain_pin_edges(&mut want);
+        let got: Vec<u64> = edges
+            .iter()
+            .filter(|e| e.pin == spec.marker)
+            .map(|e| e.cycle)
+            .collect();
+        let exp: Vec<u64> = want
+            .iter()
+            .filter(|e| e.pin == spec.marker)
+            .map(|e| e.cycle)
+            .collect();
+        assert_eq!(
+            got, exp,
+            "unit {unit}: the marker moved: the program was disturbed"
+        );
+        toggles += got.len() as u64;
+    }
+    assert!(
+        toggles > 10 || frames < 1_000,
+        "only {toggles} toggles of the marker"
+    );
+    format!(
+        "{frames} pieces of line noise ({bytes} bytes on RX, the USART off), random levels on {} input pins and voltages on \
+         {} ADC channels; {toggles} marker toggles, every one at the cycle of an undisturbed run's",
+        spec.inputs.len(),
+        spec.adc_channels
     )
 }
