@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Sums a gplink map's sections: program words and data bytes, the part from libsdcc (sections of
-objects other than the program's own module) apart. Used by the Makefile's `fit` target on maps
+objects other than the program's own module) apart, and float-q's own helpers (section fq_float and
+its scratch fq_fscratch, from fq_float.asm) apart from libsdcc. Used by the Makefile's `fit` target on maps
 linked against an oversized copy of the PIC16F877 linker script (big.lkr), to say how much the
 program needs where the real chip has no room for it."""
 import sys
 
 path, module = sys.argv[1], sys.argv[2]
-words = lib_words = data = lib_data = 0
+words = lib_words = data = lib_data = fq_words = fq_data = 0
+FQ_SECTIONS = ("fq_float", "fq_fscratch")
 on = False
 seen_share = False
 for line in open(path):
@@ -23,7 +25,9 @@ for line in open(path):
         or name.startswith(".config")
     if where == "program":
         words += size // 2 if kind == "code" else size // 2
-        if not own:
+        if name in FQ_SECTIONS:
+            fq_words += size // 2
+        elif not own:
             lib_words += size // 2
     elif where == "data":
         # Special function registers are not RAM; the 16-byte sharebank is one overlaid section
@@ -32,8 +36,10 @@ for line in open(path):
             continue
         seen_share = seen_share or name == "sharebank"
         data += size
-        if not own:
+        if name in FQ_SECTIONS:
+            fq_data += size
+        elif not own:
             lib_data += size
 print(f"needs {words} words of program memory ({100 * words / 8192:.0f} % of 8,192; "
-      f"libsdcc's helpers {lib_words}) and {data} bytes of data "
-      f"({100 * data / 368:.0f} % of 368; libsdcc's {lib_data})")
+      f"fq_float.asm {fq_words}, libsdcc {lib_words}) and {data} bytes of data "
+      f"({100 * data / 368:.0f} % of 368; fq_float.asm {fq_data}, libsdcc {lib_data})")
