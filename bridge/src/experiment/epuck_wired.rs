@@ -21,12 +21,9 @@ use std::time::Duration;
 use tether_emulator::avr::Atmega328p;
 use tether_emulator::board::Board;
 use tether_emulator::image::{Image, MemoryLimits};
-use tether_emulator::world::alice::geometry::Vec2;
-use tether_emulator::world::epuck::perception::groups;
 use tether_emulator::world::epuck::wired::ADC_STEP;
 use tether_emulator::world::epuck::{
-    ACTIONS, EPISODE_STEPS, EPuckEnv, EPuckPins, EPuckWired, Fitness, Level, SENSORS, STATES, gain,
-    state_of,
+    ACTIONS, EPuckEnv, EPuckPins, EPuckWired, Episode, Fitness, SENSORS, STATES, state_of,
 };
 use tether_emulator::world::{Env, EnvError, Observation, Rig, Step};
 
@@ -59,14 +56,9 @@ fn device(e: impl std::fmt::Display) -> EnvError {
 /// The e-puck behind its firmware, as an [`Env`].
 #[derive(Debug)]
 pub struct EPuckWiredEnv {
-    settings: EPuckSettings,
     session: Session<EmulatedLink>,
     readings: [f64; SENSORS],
-    steps: u64,
-    over: bool,
-    zone_centre: Option<Vec2>,
-    zone_passed: bool,
-    gain_sum: f64,
+    episode: Episode,
     /// Steps in which the world saw other than one Act (none when the host keeps to the steps).
     missed: u64,
     /// A device failure during a reset, reported by the next step.
@@ -84,15 +76,11 @@ impl EPuckWiredEnv {
         let rig = Rig::wired(Box::new(board), Box::new(world)).map_err(device)?;
         let link = EmulatedLink::over_rig(rig, IMAGE_PATH, LinkProfile::Uart, seed);
         let session = Session::open(link, SessionConfig::default()).map_err(device)?;
+        let episode = Episode::new(settings.episode_steps, settings.speed, settings.zone);
         Ok(Self {
-            settings,
             session,
             readings: [0.0; SENSORS],
-            steps: 0,
-            over: true,
-            zone_centre: None,
-            zone_passed: false,
-            gain_sum: 0.0,
+            episode,
             missed: 0,
             broken: None,
         })
@@ -130,7 +118,7 @@ impl EPuckWiredEnv {
 
     /// Equations 7-8 for the episode so far.
     pub fn fitness(&self) -> Fitness {
-        Fitness { s: self.gain_sum / EPISODE_STEPS as f64, zone: self.zone_passed }
+        self.episode.fitness()
     }
 
     /// Let emulated time run to just past the end of the world's current step.
@@ -158,12 +146,12 @@ impl EPuckWiredEnv {
     /// The experimenter's reset: a start (and the zone) drawn as the direct world draws them, the robot
     /// carried there, its first readings taken when the world's step ends.
     fn restart(&mut self) -> Result<(), EnvError> {
-        let with_zone = self.settings.zone.is_some();
+        let with_zone = self.episode.has_zone();
         let world = self.world_mut()?;
         let (p, heading) = world.random_pose();
         let centre = with_zone.then(|| world.random_pose().0);
         world.place(p, heading);
-        self.zone_centre = centre;
+        self.episode.start(centre);
         self.wait_for_step_end()?;
         self.readings = self.read()?;
         Ok(())
@@ -184,10 +172,7 @@ impl Env for EPuckWiredEnv {
     }
 
     fn reset(&mut self) -> Observation {
-        self.steps = 0;
-        self.zone_passed = false;
-        self.gain_sum = 0.0;
-        self.over = false;
+        self.episode.start(None);
         if let Err(e) = self.restart() {
             // The next step reports it.
             self.broken = Some(e.to_string());
@@ -202,7 +187,7 @@ impl Env for EPuckWiredEnv {
         if let Some(reason) = self.broken.take() {
             return Err(device(reason));
         }
-        if self.over {
+        if self.episode.is_over() {
             return Err(EnvError::EpisodeOver { env: NAME });
         }
         // ACTIONS is 25: the action fits the wire's byte.
@@ -214,26 +199,7 @@ impl Env for EPuckWiredEnv {
         let contact = world.robot().contact();
         let position = world.robot().position();
         self.missed += u64::from(!one_act);
-        self.steps += 1;
-        let crashed = contact || groups(&self.readings).contains(&Level::Crashed);
-        let truncated = !crashed && self.steps >= self.settings.episode_steps;
-        self.over = crashed || truncated;
-        let t = gain(self.settings.speed, left, right, &self.readings);
-        self.gain_sum += t;
-        let mut reward = t;
-        if let (Some(zone), Some(centre)) = (self.settings.zone, self.zone_centre) {
-            let inside = position.minus(centre).length() <= zone.radius_mm;
-            if inside && !self.zone_passed {
-                self.zone_passed = true;
-                reward += zone.reward;
-            }
-        }
-        Ok(Step {
-            observation: Observation::Discrete(state_of(&self.readings)),
-            reward,
-            terminated: crashed,
-            truncated,
-        })
+        Ok(self.episode.end_step((left, right), &self.readings, contact, position))
     }
 
     fn score(&self) -> Option<f64> {

@@ -21,7 +21,8 @@
 
 use super::arena::Arena;
 use super::body::{DIAMETER_MM, EPuck, MAX_SPEED, RANGE_MM, READING_MAX, SENSORS};
-use super::perception::{Level, STATES, groups, state_of};
+use super::episode::Episode;
+use super::perception::{STATES, state_of};
 use crate::rng::Rng;
 use crate::world::alice::geometry::Vec2;
 use crate::world::env::{rng_checkpoint, rng_from_checkpoint};
@@ -106,14 +107,7 @@ pub fn gain(speed: Speed, left: f64, right: f64, readings: &[f64; SENSORS]) -> f
 pub struct EPuckEnv {
     robot: EPuck,
     readings: [f64; SENSORS],
-    steps: u64,
-    limit: u64,
-    speed: Speed,
-    over: bool,
-    zone: Option<Zone>,
-    zone_centre: Option<Vec2>,
-    zone_passed: bool,
-    gain_sum: f64,
+    episode: Episode,
 }
 
 impl EPuckEnv {
@@ -128,14 +122,7 @@ impl EPuckEnv {
         Self {
             robot,
             readings: [0.0; SENSORS],
-            steps: 0,
-            limit: EPISODE_STEPS,
-            speed: Speed::Absolute,
-            over: true,
-            zone: None,
-            zone_centre: None,
-            zone_passed: false,
-            gain_sum: 0.0,
+            episode: Episode::new(EPISODE_STEPS, Speed::Absolute, None),
         }
     }
 
@@ -146,30 +133,30 @@ impl EPuckEnv {
         if !ok(zone.radius_mm) || !ok(zone.reward) {
             return Err(EnvError::BadConfig { env: NAME, reason: "the zone's radius and reward must be finite and >= 0".into() });
         }
-        self.zone = Some(zone);
+        self.episode.zone = Some(zone);
         Ok(self)
     }
 
     /// Where the zone is this episode (none without a zone, or before the first reset).
     pub fn zone_centre(&self) -> Option<Vec2> {
-        self.zone_centre
+        self.episode.zone_centre()
     }
 
     /// Equations 7-8 for the episode so far.
     pub fn fitness(&self) -> Fitness {
-        Fitness { s: self.gain_sum / EPISODE_STEPS as f64, zone: self.zone_passed }
+        self.episode.fitness()
     }
 
     /// The same world with episodes cut after `steps` steps instead of [`EPISODE_STEPS`] (at least 1):
     /// a longer cap makes steps per episode tell a robot that avoids walls from one that is lucky.
     pub fn with_episode_steps(mut self, steps: u64) -> Self {
-        self.limit = steps.max(1);
+        self.episode.limit = steps.max(1);
         self
     }
 
     /// The same world with equation 9's `V` counted as `speed` says ([`Speed::Absolute`] by default).
     pub fn with_speed(mut self, speed: Speed) -> Self {
-        self.speed = speed;
+        self.episode.speed = speed;
         self
     }
 
@@ -182,10 +169,7 @@ impl EPuckEnv {
     pub fn reset_at(&mut self, position: Vec2, heading: f64) -> Observation {
         self.robot.place(position, heading);
         self.readings = self.robot.read_sensors();
-        self.steps = 0;
-        self.over = false;
-        self.zone_passed = false;
-        self.gain_sum = 0.0;
+        self.episode.start(None);
         Observation::Discrete(state_of(&self.readings))
     }
 
@@ -237,10 +221,10 @@ impl Env for EPuckEnv {
 
     fn reset(&mut self) -> Observation {
         let (p, heading) = self.random_start();
-        if self.zone.is_some() {
+        if self.episode.has_zone() {
             // Drawn only with a zone, so worlds without one keep their sequence of start poses.
             let (centre, _) = self.random_start();
-            self.zone_centre = Some(centre);
+            self.episode.start(Some(centre));
         }
         self.reset_at(p, heading)
     }
@@ -251,31 +235,12 @@ impl Env for EPuckEnv {
             action,
             count: ACTIONS,
         })?;
-        if self.over {
+        if self.episode.is_over() {
             return Err(EnvError::EpisodeOver { env: NAME });
         }
         self.robot.drive(left, right, STEP_S);
         self.readings = self.robot.read_sensors();
-        self.steps += 1;
-        let crashed = self.robot.contact() || groups(&self.readings).contains(&Level::Crashed);
-        let truncated = !crashed && self.steps >= self.limit;
-        self.over = crashed || truncated;
-        let t = gain(self.speed, left, right, &self.readings);
-        self.gain_sum += t;
-        let mut reward = t;
-        if let (Some(zone), Some(centre)) = (self.zone, self.zone_centre) {
-            let inside = self.robot.position().minus(centre).length() <= zone.radius_mm;
-            if inside && !self.zone_passed {
-                self.zone_passed = true;
-                reward += zone.reward;
-            }
-        }
-        Ok(Step {
-            observation: Observation::Discrete(state_of(&self.readings)),
-            reward,
-            terminated: crashed,
-            truncated,
-        })
+        Ok(self.episode.end_step((left, right), &self.readings, self.robot.contact(), self.robot.position()))
     }
 
     fn score(&self) -> Option<f64> {
@@ -288,7 +253,7 @@ impl Env for EPuckEnv {
 
     fn load(&mut self, saved: &serde_json::Value) -> Result<(), EnvError> {
         *self.robot.rng_mut() = rng_from_checkpoint(NAME, saved)?;
-        self.over = true;
+        self.episode.end();
         Ok(())
     }
 }
