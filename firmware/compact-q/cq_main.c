@@ -129,7 +129,9 @@ static uint8_t ticks_seen;
 /* The minute record goes to EEPROM in the background (a write takes 4 ms on
  * the PIC, 3.4 ms on the ATmega: three of them would block the main loop for
  * 120 received bytes at 115200 baud, more than the receive ring holds). */
+#ifndef EE_QUEUE
 #define EE_QUEUE 4u
+#endif
 static uint8_t ee_q_addr[EE_QUEUE];
 static uint8_t ee_q_val[EE_QUEUE];
 static uint8_t ee_q_len;
@@ -604,13 +606,19 @@ int main(void)
         if (tail != hal_ring_head) {
             uint8_t b = hal_ring[tail];
             uint8_t r;
-            hal_ring_tail = (uint8_t)((tail + 1u) & HAL_RING_MASK);
+            hal_ring_tail = HAL_RING_NEXT(tail);
             r = cq_rx_byte(b);
             if (r != CQ_RX_MORE) {
                 frame_result(r);
             }
         }
+        /* A build may hold cycles back while CQ_STEP_GATE() is 0 (firmware/float-q: while a frame
+         * is coming in; its step uses the frame buffer as scratch). */
+#ifdef CQ_STEP_GATE
+        if (CQ_STEP_GATE() && cycle_due()) {
+#else
         if (cycle_due()) {
+#endif
             cq_step();
         }
         ee_service();

@@ -19,7 +19,9 @@
 #define RXF_ZERO    0x02u /* the current block ends in an implied zero */
 #define RXF_DISCARD 0x04u /* dropping bytes up to the next 0x00 */
 
+#ifndef cq_buf
 uint8_t cq_buf[CQ_TX_BUF];
+#endif
 uint8_t cq_rx_len;
 uint32_t cq_v32;
 uint8_t cq_tx_len;

@@ -22,12 +22,16 @@
 /** Decoded bytes (payload + CRC) of the largest frame accepted: the largest
  *  request compact-q takes, LearnStart (seq 1 + body 18 + CRC 2 = 21), and
  *  room to spare.  A frame decoding to more is answered Error(TooLong). */
+#ifndef CQ_RX_BUF
 #define CQ_RX_BUF 24u
+#endif
 /** Largest frame accepted, delimiter included (Identity.max_frame). */
 #define CQ_MAX_FRAME (CQ_RX_BUF + 2u)
 /** Frame buffer: the largest reply, RewardStats (seq 1 + body 44), plus
  *  CRC 2, the COBS code byte and the delimiter. */
 #define CQ_TX_BUF 49u
+/* (A build may give a smaller CQ_RX_BUF, its largest request; firmware/float-q does, and defines
+ * cq_buf as part of its own union, so that it declares and defines the buffer itself.) */
 
 /* cq_rx_byte results. */
 #define CQ_RX_MORE     0u /**< taken, no result yet */
@@ -41,7 +45,9 @@
  *  coming in (payload + CRC, at most CQ_RX_BUF), then, once its fields are
  *  read, the reply going out (payload at cq_buf[1 ..]).  A request's fields
  *  must all be read before cq_begin. */
+#ifndef cq_buf
 extern uint8_t cq_buf[CQ_TX_BUF];
+#endif
 /** After CQ_RX_FRAME: payload bytes in cq_buf. */
 extern uint8_t cq_rx_len;
 /** The u32 that cq_put_u32 writes and cq_get_u32 reads (a global, as

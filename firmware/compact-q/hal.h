@@ -33,9 +33,17 @@
 
 /** Timer tick: the learning cycle is counted in these. */
 #define HAL_TICK_MS 10u
-/** Receive ring (a power of two). */
+/** Receive ring: 32 bytes, or what the build gives (firmware/float-q: 24, its largest frame and
+ *  one; a ring of n holds n - 1). HAL_RING_NEXT(i): the slot after i. */
+#ifndef HAL_RING
 #define HAL_RING 32u
+#endif
 #define HAL_RING_MASK (HAL_RING - 1u)
+#if (HAL_RING & (HAL_RING - 1u)) == 0u
+#define HAL_RING_NEXT(i) ((uint8_t)(((i) + 1u) & HAL_RING_MASK))
+#else
+#define HAL_RING_NEXT(i) ((uint8_t)((uint8_t)((i) + 1u) == HAL_RING ? 0u : (uint8_t)((i) + 1u)))
+#endif
 
 /** Received bytes, written by the receive interrupt at hal_ring_head. */
 extern volatile uint8_t hal_ring[HAL_RING];

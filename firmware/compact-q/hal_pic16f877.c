@@ -51,7 +51,7 @@ void isr(void) __interrupt 0
         }
         while (PIR1 & PIR1_RCIF_MASK) {
             uint8_t b = RCREG;
-            next = (uint8_t)((hal_ring_head + 1u) & HAL_RING_MASK);
+            next = HAL_RING_NEXT(hal_ring_head);
             if (next == hal_ring_tail) {
                 hal_rx_lost++;
             } else {

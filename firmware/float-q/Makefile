@@ -34,9 +34,9 @@ ABS_BUILD = $(abspath $(BUILD))
 UNITS = fq_pic16f877
 SDCC_FLAGS = -mpic14 -p16f877 --std-c99 --no-warn-non-free -I../pic14 -I. -I$(SDCC_LIBSRC)
 
-.PHONY: all ops ieee bench fit check clean
-all: ops ieee bench
-IMAGES_BUILT = float-q-ops float-q-ieee float-q-bench
+.PHONY: all ops ieee bench whole fit check clean
+all: ops ieee bench whole
+IMAGES_BUILT = float-q-ops float-q-ieee float-q-bench float-q
 
 # As compact-q's PIC build: the object in the build folder, the link inside it, then copied.
 ops: fq_ops.c Makefile ../pic14/pic16f877.h
@@ -49,20 +49,35 @@ ops: fq_ops.c Makefile ../pic14/pic16f877.h
 
 # fq_float.asm assembled, then linked before libsdcc (whose float helpers it replaces: gplink then
 # takes none of them from the library).
-$(ABS_BUILD)/fq_float.o: fq_float.asm Makefile
+$(ABS_BUILD)/fq_float.o: fq_float.asm fq_scratch_own.inc Makefile
 	mkdir -p $(ABS_BUILD)
 	gpasm -c fq_float.asm -o $(ABS_BUILD)/fq_float.o
+# The whole float-q's: the scratch in its frame buffer (fq_scratch_io.inc, fq_pic16f877.c).
+$(ABS_BUILD)/fq_float_io.o: fq_float.asm fq_scratch_io.inc Makefile
+	mkdir -p $(ABS_BUILD)
+	gpasm -c -D FQ_SCRATCH=_fq_io fq_float.asm -o $(ABS_BUILD)/fq_float_io.o
+$(ABS_BUILD)/%.o: %.asm Makefile
+	mkdir -p $(ABS_BUILD)
+	gpasm -c $< -o $@
 
 # make -s ieee / bench: as ops, one program with fq_float.o.
 ieee: fq_check.c fq_exp.h $(ABS_BUILD)/fq_float.o Makefile ../pic14/pic16f877.h
 	$(MAKE) --no-print-directory link_one UNIT=fq_check NAME=float-q-ieee
-bench: fq_bench.c fq_learn.c fq_learn.h fq_exp.h $(ABS_BUILD)/fq_float.o Makefile ../pic14/pic16f877.h
-	$(MAKE) --no-print-directory link_one UNIT=fq_bench NAME=float-q-bench
+bench: fq_bench.c fq_learn.c fq_learn.h fq_exp.h $(ABS_BUILD)/fq_float.o $(ABS_BUILD)/fq_cell.o \
+    Makefile ../pic14/pic16f877.h
+	$(MAKE) --no-print-directory link_one UNIT=fq_bench NAME=float-q-bench ASM="fq_float.o fq_cell.o"
+# The whole program: fq_learn.c with compact-q's main loop, wire path and board layer.
+WHOLE_ASM = fq_float_io.o fq_cell.o fq_start.o
+whole: fq_pic16f877.c fq_learn.c fq_learn.h fq_exp.h $(addprefix $(ABS_BUILD)/,$(WHOLE_ASM)) Makefile \
+    ../pic14/pic16f877.h ../compact-q/cq_main.c ../compact-q/cq_wire.c ../compact-q/cq_wire.h \
+    ../compact-q/hal_pic16f877.c ../compact-q/hal.h ../compact-q/pins_pic16f877.h
+	$(MAKE) --no-print-directory link_one UNIT=fq_pic16f877 NAME=float-q ASM="$(WHOLE_ASM)"
+ASM = fq_float.o
 link_one:
 	mkdir -p $(ABS_BUILD)/$(NAME) $(ABS_IMAGES)/pic16f877
 	$(SDCC) $(SDCC_FLAGS) -c $(UNIT).c -o $(ABS_BUILD)/$(NAME)/$(UNIT).o
-	cp $(ABS_BUILD)/fq_float.o $(ABS_BUILD)/$(NAME)/fq_float.o
-	cd $(ABS_BUILD)/$(NAME) && gplink -q -m -s $(LKR) -o $(NAME).hex $(UNIT).o fq_float.o \
+	for o in $(ASM); do cp $(ABS_BUILD)/$$o $(ABS_BUILD)/$(NAME)/$$o || exit 1; done
+	cd $(ABS_BUILD)/$(NAME) && gplink -q -m -s $(LKR) -o $(NAME).hex $(UNIT).o $(ASM) \
 	  $(P14LIB)/libsdcc.lib $(P14LIB)/pic16f877.lib
 	cp $(ABS_BUILD)/$(NAME)/$(NAME).hex $(ABS_BUILD)/$(NAME)/$(NAME).cod \
 	  $(ABS_BUILD)/$(NAME)/$(NAME).map $(ABS_IMAGES)/pic16f877/

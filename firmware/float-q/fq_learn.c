@@ -21,6 +21,22 @@ union fq_row {
 };
 union fq_row fq_q0, fq_q1, fq_q2;
 
+/* The cell at byte offset j (state * 4) of a row.  sdcc's pic14 port scales a float array's index
+ * by a call of __muluchar (and 7 bytes of RAM for it); a data pointer to the byte offset needs
+ * neither (cq_table_init; the learning step's reads and writes are fq_cell.asm's). */
+#if defined(__SDCC)
+#define FQ_AT(row, j) (*(__data float *)&(row).b[(j)])
+#else
+#define FQ_AT(row, j) ((row).f[(j) >> 2])
+#endif
+
+/* The working values (fq_learn.h, struct fq_work): the builder's, or these. */
+#ifndef FQ_WORK
+static struct fq_work fq_work;
+#define FQ_WORK fq_work
+#endif
+#define W FQ_WORK
+
 uint8_t cq_par[CQ_PARAMS];
 uint8_t cq_rand_lo = (uint8_t)CQ_RAND_ZERO_SEED;
 uint8_t cq_rand_hi = (uint8_t)(CQ_RAND_ZERO_SEED >> 8);
@@ -47,103 +63,117 @@ uint16_t cq_rand(void)
     return (uint16_t)(((uint16_t)cq_rand_hi << 8) | cq_rand_lo);
 }
 
-void cq_table_init(void)
+#if defined(__SDCC)
+/* Q(s, a), and Q(s, a) = v: fq_cell.asm. */
+float fq_cell(uint8_t a, uint8_t s);
+void fq_put(float v, uint8_t a, uint8_t s);
+#define cell fq_cell
+#else
+static float cell(uint8_t a, uint8_t s)
 {
-    uint8_t s;
-    float v = (float)cq_q_init;
-    for (s = 0; s < CQ_STATES; s++) {
+    if (a == 0u) {
+        return fq_q0.f[s];
+    }
+    if (a == 1u) {
+        return fq_q1.f[s];
+    }
+    return fq_q2.f[s];
+}
+
+static void fq_put(float v, uint8_t a, uint8_t s)
+{
+    if (a == 0u) {
         fq_q0.f[s] = v;
+    } else if (a == 1u) {
         fq_q1.f[s] = v;
+    } else {
         fq_q2.f[s] = v;
     }
 }
+#endif
 
+void cq_table_init(void)
+{
+    uint8_t j;
+    W.d = (float)cq_q_init;
+    for (j = 0u; j < FQ_ROW_BYTES; j = (uint8_t)(j + 4u)) {
+        FQ_AT(fq_q0, j) = W.d;
+        FQ_AT(fq_q1, j) = W.d;
+        FQ_AT(fq_q2, j) = W.d;
+    }
+}
+
+/* Also leaves max_b Q(s, b) in W.v (the largest cell, found by the same comparisons). */
 uint8_t cq_greedy(uint8_t s)
 {
     uint8_t best = 0u;
-    float v = fq_q0.f[s];
-    if (fq_q1.f[s] > v) {
+    W.v = cell(0u, s);
+    if (cell(1u, s) > W.v) {
         best = 1u;
-        v = fq_q1.f[s];
+        W.v = cell(1u, s);
     }
-    if (fq_q2.f[s] > v) {
+    if (cell(2u, s) > W.v) {
         best = 2u;
+        W.v = cell(2u, s);
     }
     return best;
 }
 
-/* exp(d * k) for d = Q - max Q <= 0, 0 below FQ_EXP_FLOOR. */
-static float weight(float d, float k)
+/* W.d = exp((Q(s, a) - m) k) with m = W.v, k = W.k; 0 below FQ_EXP_FLOOR. */
+static void weight(uint8_t a, uint8_t s)
 {
-    d = d * k;
-    if (d < FQ_EXP_FLOOR) {
-        return 0.0f;
+    W.d = cell(a, s) - W.v;
+    W.d = W.d * W.k;
+    if (W.d < FQ_EXP_FLOOR) {
+        W.d = 0.0f;
+    } else {
+        W.d = fq_exp(W.d);
     }
-    return fq_exp(d);
 }
 
 uint8_t cq_select(uint8_t s)
 {
-    float m;
-    float k;
-    float w0;
-    float w1;
-    float u;
     if (fq_tau_pct == 0u) {
         return cq_greedy(s);
     }
-    m = fq_q0.f[s];
-    if (fq_q1.f[s] > m) {
-        m = fq_q1.f[s];
-    }
-    if (fq_q2.f[s] > m) {
-        m = fq_q2.f[s];
-    }
-    k = 100.0f / (float)fq_tau_pct; /* 1 / tau */
-    w0 = weight(fq_q0.f[s] - m, k);
-    w1 = weight(fq_q1.f[s] - m, k);
-    /* u uniform in (0, sum of weights): a draw is 1..65535. */
-    u = (float)cq_rand() * FQ_DRAW_SCALE * (w0 + w1 + weight(fq_q2.f[s] - m, k));
-    if (u < w0) {
+    (void)cq_greedy(s); /* m = W.v */
+    W.k = 100.0f / (float)fq_tau_pct; /* 1 / tau */
+    weight(0u, s);
+    W.w0 = W.d;
+    weight(1u, s);
+    W.w1 = W.w0 + W.d; /* w0 + w1 */
+    weight(2u, s);
+    W.d = W.w1 + W.d;
+    /* u uniform in (0, w0 + w1 + w2): a draw is 1..65535. */
+    W.d = (float)cq_rand() * FQ_DRAW_SCALE * W.d;
+    if (W.d < W.w0) {
         return 0u;
     }
-    if (u < w0 + w1) {
+    if (W.d < W.w1) {
         return 1u;
     }
     return 2u;
 }
 
+/* Q(x, a) += beta (r + gamma max_b Q(y, b) - Q(x, a)), one operation at a time in the order of the
+ * expression (W.k holds Q(x, a)). */
 void cq_update(uint8_t x, uint8_t a, int8_t r, uint8_t y)
 {
-    float v = fq_q0.f[y];
-    float q;
-    if (fq_q1.f[y] > v) {
-        v = fq_q1.f[y];
-    }
-    if (fq_q2.f[y] > v) {
-        v = fq_q2.f[y];
-    }
-    if (a == 0u) {
-        q = fq_q0.f[x];
-    } else if (a == 1u) {
-        q = fq_q1.f[x];
-    } else {
-        q = fq_q2.f[x];
-    }
-    q += (float)fq_beta_pct * FQ_HUNDREDTH * ((float)r + FQ_GAMMA * v - q);
-    if (a == 0u) {
-        fq_q0.f[x] = q;
-    } else if (a == 1u) {
-        fq_q1.f[x] = q;
-    } else {
-        fq_q2.f[x] = q;
-    }
+    (void)cq_greedy(y); /* W.v = max_b Q(y, b) */
+    W.d = FQ_GAMMA * W.v;
+    W.d = (float)r + W.d;
+    W.k = cell(a, x);
+    W.d = W.d - W.k;
+    W.d = (float)fq_beta_pct * FQ_HUNDREDTH * W.d;
+    W.k = W.k + W.d;
+    fq_put(W.k, a, x);
 }
 
 /* Byte i of the row-major table: cell i / 4 = state * 3 + action, byte i % 4
- * of it (sdcc keeps a float little-endian).  Returns the row's byte index
- * and leaves the action in row_action (no division on the PIC). */
-static uint8_t row_action;
+ * of it (sdcc keeps a float little-endian).  Returns the row's byte index,
+ * the action in bits 6..7 (no division on the PIC). */
+#define FQ_ACTION_SHIFT 6u
+#define FQ_BYTE_MASK 0x3Fu
 static uint8_t locate(uint8_t i)
 {
     uint8_t cell = (uint8_t)(i >> 2);
@@ -152,17 +182,18 @@ static uint8_t locate(uint8_t i)
         cell = (uint8_t)(cell - CQ_ACTIONS);
         s++;
     }
-    row_action = cell;
-    return (uint8_t)((uint8_t)(s << 2) | (uint8_t)(i & 3u));
+    return (uint8_t)((uint8_t)(cell << FQ_ACTION_SHIFT) | (uint8_t)(s << 2) | (uint8_t)(i & 3u));
 }
 
 uint8_t cq_table_byte(uint8_t i)
 {
     uint8_t j = locate(i);
-    if (row_action == 0u) {
+    uint8_t a = (uint8_t)(j >> FQ_ACTION_SHIFT);
+    j &= FQ_BYTE_MASK;
+    if (a == 0u) {
         return fq_q0.b[j];
     }
-    if (row_action == 1u) {
+    if (a == 1u) {
         return fq_q1.b[j];
     }
     return fq_q2.b[j];
@@ -171,9 +202,11 @@ uint8_t cq_table_byte(uint8_t i)
 void cq_table_set_byte(uint8_t i, uint8_t v)
 {
     uint8_t j = locate(i);
-    if (row_action == 0u) {
+    uint8_t a = (uint8_t)(j >> FQ_ACTION_SHIFT);
+    j &= FQ_BYTE_MASK;
+    if (a == 0u) {
         fq_q0.b[j] = v;
-    } else if (row_action == 1u) {
+    } else if (a == 1u) {
         fq_q1.b[j] = v;
     } else {
         fq_q2.b[j] = v;

@@ -65,6 +65,17 @@ uint8_t cq_greedy(uint8_t s);
 /** Q(x, a) += beta (r + gamma max_b Q(y, b) - Q(x, a)). */
 void cq_update(uint8_t x, uint8_t a, int8_t r, uint8_t y);
 
+/** The learner's working floats: the row maximum m (cq_greedy leaves it), 1 / tau (in an update,
+ *  Q(x, a)), the weight w0, w0 + w1, and the value in hand.  The whole float-q keeps them in its
+ *  frame buffer, free while a learning step runs (FQ_WORK, fq_pic16f877.c). */
+struct fq_work {
+    float v;
+    float k;
+    float w0;
+    float w1;
+    float d;
+};
+
 /** The table as QTableRead, PolicySave and PolicyLoad carry it: the 45
  *  cells row-major (cell = state * 3 + action, as compact-q's), each 4
  *  bytes of IEEE-754 binary32, little-endian: byte i is byte i % 4 of cell
