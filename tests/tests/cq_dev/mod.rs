@@ -119,14 +119,32 @@ const CHUNK: u64 = 4_000;
 impl Dev {
     /// Loads the committed image and powers the board on (not yet run).
     pub fn new(mcu: Mcu) -> Self {
+        Self::load(mcu, "compact-q")
+    }
+
+    /// Loads another committed PIC16F877 image on compact-q's board and wire (firmware/float-q's
+    /// `float-q`), by its name under firmware/images/pic16f877/.
+    pub fn new_pic(name: &str) -> Self {
+        Self::load(Mcu::Pic, name)
+    }
+
+    /// [`Dev::new_pic`] after reset, its boot Identity taken (and returned).
+    pub fn booted_pic(name: &str) -> (Self, Envelope) {
+        let mut dev = Self::new_pic(name);
+        let id = dev
+            .wait_frame(Mcu::Pic.cycle_hz())
+            .expect("an Identity after reset");
+        (dev, id.msg.expect("a decodable Identity"))
+    }
+
+    fn load(mcu: Mcu, pic_name: &str) -> Self {
         let root = repo_root();
         let (chip, symbols) = match mcu {
             Mcu::Pic => {
-                let hex = root.join("firmware/images/pic16f877/compact-q.hex");
-                let map = root.join("firmware/images/pic16f877/compact-q.map");
-                let bytes = std::fs::read(&hex).unwrap_or_else(|e| {
-                    panic!("{}: {e} (make -C firmware/compact-q pic)", hex.display())
-                });
+                let hex = root.join(format!("firmware/images/pic16f877/{pic_name}.hex"));
+                let map = root.join(format!("firmware/images/pic16f877/{pic_name}.map"));
+                let bytes = std::fs::read(&hex)
+                    .unwrap_or_else(|e| panic!("{}: {e} (make -C firmware)", hex.display()));
                 let img = parse_hex(&bytes).expect("the PIC image parses");
                 let map_text = std::fs::read_to_string(&map).expect("the PIC map");
                 let mut board = Pic16f877::new();
