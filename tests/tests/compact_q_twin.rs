@@ -8,9 +8,9 @@
 
 mod cq_dev;
 
-use cq_dev::{Dev, HIT_THRESHOLD, Mcu, OBSTACLE_THRESHOLD, paper_params};
-use tether_bridge::learn::compact_q::{CompactQ, CompactQConfig, alice};
 use tether_bridge::learn::{Learner, Transition};
+use tether_bridge::learn::compact_q::{CompactQ, CompactQConfig, alice};
+use cq_dev::{Dev, HIT_THRESHOLD, Mcu, OBSTACLE_THRESHOLD, paper_params};
 use tether_protocol::Body;
 
 /// splitmix64, the script's generator.

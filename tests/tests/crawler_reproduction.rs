@@ -33,13 +33,7 @@ fn run(c: Conditions, seed: u64) -> Outcome {
         let step = env.step(a).unwrap();
         let next = step.observation.discrete().unwrap();
         learner
-            .learn(&Transition {
-                state: s,
-                action: a,
-                reward: step.reward,
-                next_state: next,
-                terminal: false,
-            })
+            .learn(&Transition { state: s, action: a, reward: step.reward, next_state: next, terminal: false })
             .unwrap();
         s = next;
     }
@@ -56,15 +50,8 @@ fn run(c: Conditions, seed: u64) -> Outcome {
     let mut env = CrawlerEnv::new(c, seed).unwrap();
     env.reset();
     let mut dice = Rng::new(seed ^ 0xD1CE);
-    let random = (0..EXPLOIT_ACTIONS)
-        .map(|_| env.step(dice.below(4) as usize).unwrap().reward)
-        .sum::<f64>();
-    Outcome {
-        policy,
-        values,
-        speed: speed / EXPLOIT_ACTIONS as f64,
-        random: random / EXPLOIT_ACTIONS as f64,
-    }
+    let random = (0..EXPLOIT_ACTIONS).map(|_| env.step(dice.below(4) as usize).unwrap().reward).sum::<f64>();
+    Outcome { policy, values, speed: speed / EXPLOIT_ACTIONS as f64, random: random / EXPLOIT_ACTIONS as f64 }
 }
 
 /// A forward-moving cycle gains at least this many encoder counts a second.
@@ -72,25 +59,16 @@ const CRAWLS: f64 = 15.0;
 
 /// Mean over the seeds of the greedy Q-values summed over the four states (the paper's Figure 7 row).
 fn table_value(outcomes: &[Outcome]) -> f64 {
-    outcomes
-        .iter()
-        .map(|o| o.values.iter().sum::<f64>())
-        .sum::<f64>()
-        / outcomes.len() as f64
+    outcomes.iter().map(|o| o.values.iter().sum::<f64>()).sum::<f64>() / outcomes.len() as f64
 }
 
 fn conditions() -> Vec<(String, Conditions)> {
-    let mut v: Vec<(String, Conditions)> = Surface::ALL
-        .iter()
-        .map(|s| (s.name().to_owned(), Conditions::flat(*s)))
-        .collect();
+    let mut v: Vec<(String, Conditions)> =
+        Surface::ALL.iter().map(|s| (s.name().to_owned(), Conditions::flat(*s))).collect();
     v.push(("incline 6 deg (concrete)".into(), Conditions::hill(6.0)));
     v.push(("decline 6 deg (concrete)".into(), Conditions::hill(-6.0)));
     for g in [20.0, 50.0, 80.0, 200.0] {
-        v.push((
-            format!("sled {g} g (linoleum, plastic feet)"),
-            Conditions::sled(g),
-        ));
+        v.push((format!("sled {g} g (linoleum, plastic feet)"), Conditions::sled(g)));
     }
     v
 }
@@ -105,21 +83,11 @@ fn the_learned_policy_crawls_everywhere_with_lower_values_uphill_and_with_heavie
         let outcomes: Vec<Outcome> = SEEDS.iter().map(|seed| run(c, *seed)).collect();
         for (o, seed) in outcomes.iter().zip(SEEDS) {
             // The paper's cycle: reach and stroke the right arm while the left one anchors.
-            assert_eq!(
-                (o.policy[0], o.policy[2]),
-                (2, 3),
-                "{name}, seed {seed}: policy {:?}",
-                o.policy
-            );
+            assert_eq!((o.policy[0], o.policy[2]), (2, 3), "{name}, seed {seed}: policy {:?}", o.policy);
             for start in 0..4 {
                 let mut cycle = policy_cycle(&o.policy, start);
                 cycle.sort_unstable();
-                assert_eq!(
-                    cycle,
-                    vec![0, 2],
-                    "{name}, seed {seed}: {:?} from {start} settles in {cycle:?}",
-                    o.policy
-                );
+                assert_eq!(cycle, vec![0, 2], "{name}, seed {seed}: {:?} from {start} settles in {cycle:?}", o.policy);
             }
             assert!(
                 o.speed > CRAWLS && o.speed > 2.0 * o.random,
@@ -140,36 +108,15 @@ fn the_learned_policy_crawls_everywhere_with_lower_values_uphill_and_with_heavie
         );
         values.push(v);
     }
-    let [
-        lino,
-        carpet,
-        concrete,
-        track,
-        turf,
-        up,
-        down,
-        s20,
-        s50,
-        s80,
-        s200,
-    ] = values[..]
-    else {
-        unreachable!()
-    };
+    let [lino, carpet, concrete, track, turf, up, down, s20, s50, s80, s200] = values[..] else { unreachable!() };
     // The paper: linoleum highest, turf by far the lowest, carpet / track / concrete between.
     for other in [carpet, concrete, track] {
         assert!(turf < 0.5 * other && other < lino, "surfaces {values:?}");
     }
     // Uphill lower than flat (concrete), downhill higher.
-    assert!(
-        up < concrete && concrete < down,
-        "incline {up}, flat {concrete}, decline {down}"
-    );
+    assert!(up < concrete && concrete < down, "incline {up}, flat {concrete}, decline {down}");
     // Heavier sleds, lower values.
-    assert!(
-        s20 > s50 && s50 > s80 && s80 > s200,
-        "sleds {s20} {s50} {s80} {s200}"
-    );
+    assert!(s20 > s50 && s50 > s80 && s80 > s200, "sleds {s20} {s50} {s80} {s200}");
 }
 
 #[test]
@@ -187,25 +134,13 @@ fn suspended_the_robot_learns_only_punishments() {
             let step = env.step(a).unwrap();
             let next = step.observation.discrete().unwrap();
             learner
-                .learn(&Transition {
-                    state: s,
-                    action: a,
-                    reward: step.reward,
-                    next_state: next,
-                    terminal: false,
-                })
+                .learn(&Transition { state: s, action: a, reward: step.reward, next_state: next, terminal: false })
                 .unwrap();
             s = next;
         }
         let table = learner.table().unwrap();
-        assert!(
-            table.values.iter().all(|v| *v <= 0.0),
-            "seed {seed}: {table:?}"
-        );
-        assert!(
-            table.values.iter().filter(|v| **v < 0.0).count() >= 4,
-            "seed {seed}: {table:?}"
-        );
+        assert!(table.values.iter().all(|v| *v <= 0.0), "seed {seed}: {table:?}");
+        assert!(table.values.iter().filter(|v| **v < 0.0).count() >= 4, "seed {seed}: {table:?}");
         assert!(learner.penalties() > 0);
     }
 }

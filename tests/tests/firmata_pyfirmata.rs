@@ -45,10 +45,7 @@ fn wait_until_opened(child: &mut std::process::Child, tty: &Path) {
     let started = Instant::now();
     loop {
         let open = std::fs::read_dir(&fds)
-            .map(|dir| {
-                dir.flatten()
-                    .any(|e| std::fs::read_link(e.path()).is_ok_and(|l| l == tty))
-            })
+            .map(|dir| dir.flatten().any(|e| std::fs::read_link(e.path()).is_ok_and(|l| l == tty)))
             .unwrap_or(false);
         if open {
             return;
@@ -58,16 +55,9 @@ fn wait_until_opened(child: &mut std::process::Child, tty: &Path) {
             if let Some(mut e) = child.stderr.take() {
                 let _ = e.read_to_string(&mut err);
             }
-            panic!(
-                "pyfirmata_check.py exited ({status}) before opening {}:\n{err}",
-                tty.display()
-            );
+            panic!("pyfirmata_check.py exited ({status}) before opening {}:\n{err}", tty.display());
         }
-        assert!(
-            started.elapsed() < SCRIPT_LIMIT,
-            "pyfirmata_check.py never opened {}",
-            tty.display()
-        );
+        assert!(started.elapsed() < SCRIPT_LIMIT, "pyfirmata_check.py never opened {}", tty.display());
         std::thread::sleep(Duration::from_millis(10));
     }
 }
@@ -106,11 +96,7 @@ fn pyfirmata_reads_analog_and_moves_a_servo() {
     cfmakeraw(&mut termios);
     tcsetattr(pair.slave.as_fd(), SetArg::TCSANOW, &termios).expect("a raw pty");
     let path = nix::unistd::ttyname(pair.slave.as_fd()).expect("the pty's name");
-    fcntl(
-        pair.master.as_raw_fd(),
-        FcntlArg::F_SETFL(OFlag::O_NONBLOCK),
-    )
-    .expect("non-blocking master");
+    fcntl(pair.master.as_raw_fd(), FcntlArg::F_SETFL(OFlag::O_NONBLOCK)).expect("non-blocking master");
     // openpty(3) leaves both ends inheritable: python3 would hold the slave open from its start
     // (and wait_until_opened would see it at once) and keep the master alive past our end.
     for fd in [pair.master.as_raw_fd(), pair.slave.as_raw_fd()] {
@@ -161,10 +147,7 @@ fn pyfirmata_reads_analog_and_moves_a_servo() {
             }
         }
         let until = board.cycles() + CHUNK;
-        assert_eq!(
-            board.run_until(until).expect("the core runs"),
-            RunStop::CycleLimit
-        );
+        assert_eq!(board.run_until(until).expect("the core runs"), RunStop::CycleLimit);
         pending.extend(board.uart_output().map(|(_, b)| b));
         pins.extend(board.pin_changes());
         while !pending.is_empty() {
@@ -183,33 +166,17 @@ fn pyfirmata_reads_analog_and_moves_a_servo() {
     };
     let mut out = String::new();
     let mut err = String::new();
-    child
-        .stdout
-        .take()
-        .expect("piped")
-        .read_to_string(&mut out)
-        .expect("the script's stdout");
-    child
-        .stderr
-        .take()
-        .expect("piped")
-        .read_to_string(&mut err)
-        .expect("the script's stderr");
+    child.stdout.take().expect("piped").read_to_string(&mut out).expect("the script's stdout");
+    child.stderr.take().expect("piped").read_to_string(&mut err).expect("the script's stderr");
     println!("pyfirmata_check.py printed:\n{out}{err}");
-    assert!(
-        status.success(),
-        "pyfirmata_check.py failed ({status}):\n{out}\n{err}"
-    );
+    assert!(status.success(), "pyfirmata_check.py failed ({status}):\n{out}\n{err}");
 
     assert_eq!(field(&out, "version"), "2.5");
     assert_eq!(field(&out, "firmware"), "io-server-firmata");
     // pyFirmata reports analog inputs as value / 1023, rounded to 4 places.
     let a0: f64 = field(&out, "a0").parse().expect("a0 is a number");
     let want = adc_counts(A0_VOLTS) / 1023.0;
-    assert!(
-        (a0 - want).abs() <= 1.5 / 1023.0,
-        "A0 at {A0_VOLTS} V: pyFirmata read {a0}, want {want:.4}"
-    );
+    assert!((a0 - want).abs() <= 1.5 / 1023.0, "A0 at {A0_VOLTS} V: pyFirmata read {a0}, want {want:.4}");
     assert_eq!(field(&out, "servo9"), ANGLE.to_string());
 
     // The pulses on D9: centred on SERVO_CONFIG, 0 degrees, then the angle for the script's second
@@ -219,24 +186,12 @@ fn pyfirmata_reads_analog_and_moves_a_servo() {
     assert!(!widths.is_empty(), "no servo pulses on D9");
     // Widths are whole cycles, so equal pulses compare equal.
     let count_of = |w: f64| widths.iter().filter(|x| **x == w).count();
-    let last = widths
-        .iter()
-        .copied()
-        .max_by_key(|w| count_of(*w))
-        .expect("non-empty");
+    let last = widths.iter().copied().max_by_key(|w| count_of(*w)).expect("non-empty");
     let run = count_of(last);
     let want_us = SERVO_MIN_US + (SERVO_MAX_US - SERVO_MIN_US) * f64::from(ANGLE) / 180.0;
-    assert!(
-        (last - want_us).abs() <= SERVO_TOLERANCE_US,
-        "{ANGLE} deg: pulses of {last} us, want {want_us:.1} us"
-    );
+    assert!((last - want_us).abs() <= SERVO_TOLERANCE_US, "{ANGLE} deg: pulses of {last} us, want {want_us:.1} us");
     // The script holds the angle 1 s of real time = 50 frames at the paced 1x; 10 leave room for a
     // machine where the emulator runs slower than real time.
-    assert!(
-        run >= 10,
-        "only {run} pulses of {last} us (the script holds the angle for 1 s = 50 frames)"
-    );
-    println!(
-        "A0 {A0_VOLTS} V -> pyFirmata {a0}; servo {ANGLE} deg -> {run} pulses of {last} us on D9"
-    );
+    assert!(run >= 10, "only {run} pulses of {last} us (the script holds the angle for 1 s = 50 frames)");
+    println!("A0 {A0_VOLTS} V -> pyFirmata {a0}; servo {ANGLE} deg -> {run} pulses of {last} us on D9");
 }

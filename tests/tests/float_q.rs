@@ -129,10 +129,7 @@ fn ops_run(ram: PowerOnRam) -> (Vec<u64>, Vec<u8>) {
     board.load_flash(&img.words).expect("the image fits");
     board.set_config(img.config.expect("a configuration word"));
     board.fill_power_on_ram(ram);
-    assert_eq!(
-        board.run_until(RUN_CYCLES).expect("runs"),
-        RunStop::CycleLimit
-    );
+    assert_eq!(board.run_until(RUN_CYCLES).expect("runs"), RunStop::CycleLimit);
     let marks = board
         .pin_changes()
         .filter(|c| c.port == Port::B && c.bit == MARKER_BIT)
@@ -162,11 +159,7 @@ fn float_operations_do_not_depend_on_power_on_ram() {
         PowerOnRam::Seeded(1),
         PowerOnRam::Seeded(2),
     ] {
-        assert_eq!(
-            ops_run(ram),
-            want,
-            "float-q-ops from {ram} RAM against cleared RAM"
-        );
+        assert_eq!(ops_run(ram), want, "float-q-ops from {ram} RAM against cleared RAM");
     }
 }
 

@@ -35,21 +35,15 @@ pub const STACK_PAINT: u8 = 0xC5;
 /// The committed image, loaded (symbols and flash).
 pub fn load_image() -> Image {
     let path = image_path();
-    Image::load(&path, MemoryLimits::ATMEGA328P).unwrap_or_else(|e| {
-        panic!(
-            "{}: {e} (build it: make -C firmware/io-server-firmata images)",
-            path.display()
-        )
-    })
+    Image::load(&path, MemoryLimits::ATMEGA328P)
+        .unwrap_or_else(|e| panic!("{}: {e} (build it: make -C firmware/io-server-firmata images)", path.display()))
 }
 
 /// Loads the committed image into a powered-on board (not yet run).
 pub fn new_board() -> Atmega328p {
     let image = load_image();
     let mut board = Atmega328p::new();
-    board
-        .load_flash(&image.flash)
-        .expect("the image fits the flash");
+    board.load_flash(&image.flash).expect("the image fits the flash");
     board
 }
 
@@ -119,12 +113,7 @@ impl FirmataDev {
         while self.board.cycles() < end {
             let until = (self.board.cycles() + CHUNK).min(end);
             let stop = self.board.run_until(until).expect("the core runs");
-            assert_eq!(
-                stop,
-                RunStop::CycleLimit,
-                "the firmware stopped at cycle {}",
-                self.board.cycles()
-            );
+            assert_eq!(stop, RunStop::CycleLimit, "the firmware stopped at cycle {}", self.board.cycles());
             self.collect();
         }
     }
@@ -147,10 +136,7 @@ impl FirmataDev {
 
     /// Data-space address of a symbol.
     pub fn data_symbol(&self, name: &str) -> usize {
-        load_image()
-            .symbol(name)
-            .unwrap_or_else(|| panic!("no symbol {name}"))
-            .address as usize
+        load_image().symbol(name).unwrap_or_else(|| panic!("no symbol {name}")).address as usize
     }
 
     /// Starts of main since power-on (`fm_boots`, in .noinit): 1 unless something restarted it.
@@ -161,10 +147,7 @@ impl FirmataDev {
     /// Bytes between the end of .bss and the deepest the stack has reached (the paint left).
     pub fn stack_margin(&self) -> usize {
         let start = self.data_symbol("__heap_start") - SRAM_BASE;
-        self.board.sram()[start..]
-            .iter()
-            .take_while(|b| **b == STACK_PAINT)
-            .count()
+        self.board.sram()[start..].iter().take_while(|b| **b == STACK_PAINT).count()
     }
 
     /// Sends one message to the board.
@@ -175,11 +158,7 @@ impl FirmataDev {
     }
 
     /// Runs until a message that `want` accepts arrives (within `max` cycles), dropping others.
-    pub fn wait_for(
-        &mut self,
-        max: u64,
-        want: impl Fn(&Message) -> bool,
-    ) -> Option<(u64, Message)> {
+    pub fn wait_for(&mut self, max: u64, want: impl Fn(&Message) -> bool) -> Option<(u64, Message)> {
         let end = self.board.cycles() + max;
         loop {
             while let Some((c, m)) = self.inbox.pop_front() {

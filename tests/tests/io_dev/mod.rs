@@ -62,16 +62,10 @@ impl Dev {
     /// Loads the committed image of `robot` and powers the board on (not yet run).
     pub fn new(robot: &str) -> Self {
         let path = image_path(robot);
-        let image = Image::load(&path, MemoryLimits::ATMEGA328P).unwrap_or_else(|e| {
-            panic!(
-                "{}: {e} (build it: make -C firmware/io-server images)",
-                path.display()
-            )
-        });
+        let image = Image::load(&path, MemoryLimits::ATMEGA328P)
+            .unwrap_or_else(|e| panic!("{}: {e} (build it: make -C firmware/io-server images)", path.display()));
         let mut board = Atmega328p::new();
-        board
-            .load_flash(&image.flash)
-            .expect("the image fits the flash");
+        board.load_flash(&image.flash).expect("the image fits the flash");
         Self {
             board,
             image,
@@ -106,10 +100,7 @@ impl Dev {
 
     /// Flash byte address of a function.
     pub fn function(&self, name: &str) -> u32 {
-        self.image
-            .symbol(name)
-            .unwrap_or_else(|| panic!("no symbol {name}"))
-            .address
+        self.image.symbol(name).unwrap_or_else(|| panic!("no symbol {name}")).address
     }
 
     /// Runs `cycles` more cycles and collects what came out. Panics on a watchdog reset or a stop.
@@ -124,12 +115,7 @@ impl Dev {
     fn run_chunk(&mut self, end: u64) {
         let until = (self.board.cycles() + CHUNK).min(end);
         let stop = self.board.run_until(until).expect("the core runs");
-        assert_eq!(
-            stop,
-            RunStop::CycleLimit,
-            "the firmware stopped at cycle {}",
-            self.board.cycles()
-        );
+        assert_eq!(stop, RunStop::CycleLimit, "the firmware stopped at cycle {}", self.board.cycles());
         self.collect();
     }
 
@@ -177,22 +163,11 @@ impl Dev {
 
     /// As [`Dev::request`], with the cycle the reply's last byte ended.
     pub fn request_at(&mut self, seq: u8, body: Body) -> (u64, Body) {
-        self.send(&Envelope {
-            seq,
-            body: body.clone(),
-        });
+        self.send(&Envelope { seq, body: body.clone() });
         loop {
-            let got = self
-                .wait_frame(8_000_000)
-                .unwrap_or_else(|| panic!("no reply to {body:?}"));
-            let env = got
-                .msg
-                .clone()
-                .unwrap_or_else(|e| panic!("reply to {body:?} undecodable: {e}"));
-            let report = matches!(
-                env.body,
-                Body::AnalogValue { .. } | Body::DigitalPortValue { .. }
-            );
+            let got = self.wait_frame(8_000_000).unwrap_or_else(|| panic!("no reply to {body:?}"));
+            let env = got.msg.clone().unwrap_or_else(|e| panic!("reply to {body:?} undecodable: {e}"));
+            let report = matches!(env.body, Body::AnalogValue { .. } | Body::DigitalPortValue { .. });
             if report && env.seq != seq {
                 self.reports.push(got);
                 continue;
@@ -205,9 +180,7 @@ impl Dev {
     /// The deepest the stack went: the lowest SRAM address the start-up paint no longer holds, between
     /// `__heap_start` and RAMEND (0x8FF). Returns (that address, `__heap_start`).
     pub fn stack_low_water(&self) -> (usize, usize) {
-        let heap = self
-            .data_symbol("__heap_start")
-            .expect("__heap_start in the ELF");
+        let heap = self.data_symbol("__heap_start").expect("__heap_start in the ELF");
         let sram = self.board.sram();
         let first_touched = (heap..0x900)
             .find(|a| sram[a - SRAM_BASE] != STACK_PAINT)

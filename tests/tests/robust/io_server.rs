@@ -674,10 +674,7 @@ impl IoServer {
                     assert_eq!(sensors.len(), self.spec.sensor_channels.len());
                     for (s, ch) in sensors.iter().zip(self.spec.sensor_channels) {
                         let v = self.spec.volts[usize::from(*ch)];
-                        assert!(
-                            (f64::from(*s) - counts(v)).abs() <= 1.0,
-                            "IR {s} on ADC{ch}"
-                        );
+                        assert!((f64::from(*s) - counts(v)).abs() <= 1.0, "IR {s} on ADC{ch}");
                     }
                 }
                 assert_eq!(encoders.len(), self.spec.encoders);
