@@ -2,8 +2,8 @@
 # Q-Learning against, on compact-q's main loop, wire path and board layer (PIC16F877 only), with its
 # own IEEE-754 binary32 helpers and exp (fq_float.asm) in place of libsdcc's and sdcc's expf.
 #
-# The learner alone fits (fq_bench.c, image float-q-bench); the whole program (fq_pic16f877.c) still
-# does not: its code fits, its data does not (README.md, "What it needs").
+# The whole program (fq_pic16f877.c, image float-q) fits the chip: 365 of its 368 bytes of data,
+# 7,724 of its 8,192 words (README.md, "What it needs"); the learner alone is float-q-bench.
 #
 #   make ops     ../images/pic16f877/float-q-ops.{hex,cod,map}: libsdcc's float helpers and sdcc's
 #                expf alone, timed one by one (the comparison)
@@ -11,12 +11,12 @@
 #                f32 (fq_check.c, tests/tests/float_q_ieee.rs)
 #   make bench   ../images/pic16f877/float-q-bench.{hex,cod,map}: the learner alone on fq_float.asm
 #                (fq_bench.c, tests/tests/float_q_bench.rs)
-#   make fit     compile fq_pic16f877.c (the whole program), try to link it for the chip, and link it
-#                against an oversized copy of the linker script (four more data banks, three more
-#                code pages: big.lkr) to say what it needs
-#   make check   the three images rebuilt byte for byte, and the whole program still failing to link
-#                for want of memory (if a change makes it fit, build its image and commit it instead:
-#                the check then says so)
+#   make whole   ../images/pic16f877/float-q.{hex,cod,map}: the whole float-q (fq_pic16f877.c with
+#                fq_float.asm assembled -D FQ_SCRATCH=_fq_io, fq_cell.asm, fq_start.asm)
+#   make fit     compile fq_pic16f877.c and link it for the chip, saying what it takes (mapsum.py);
+#                if it did not link, against an oversized copy of the linker script (four more
+#                data banks, three more code pages: big.lkr) to say what it would need
+#   make check   the four images rebuilt byte for byte
 #
 # fq_ops.c's expf, ldexpf and errno are sdcc 4.2.0's own library sources (the cached pic14 build has
 # no libm): SDCC_LIBSRC, Debian's sdcc-libraries 4.2.0 (a dependency of the sdcc package that the
@@ -87,7 +87,7 @@ link_one:
 BIG_BANKS = DATABANK NAME=gpr3 START=0x190 END=0x1EF\nDATABANK NAME=gprx START=0x220 END=0x26F\nDATABANK NAME=gpry START=0x2A0 END=0x2EF\nDATABANK NAME=gprz START=0x320 END=0x36F\nDATABANK NAME=gprw START=0x3A0 END=0x3EF\nDATABANK NAME=gprv START=0x420 END=0x46F
 BIG_PAGES = CODEPAGE NAME=page3 START=0x1800 END=0x1FFF\nCODEPAGE NAME=pagex START=0x2800 END=0x2FFF\nCODEPAGE NAME=pagey START=0x3000 END=0x37FF\nCODEPAGE NAME=pagez START=0x3800 END=0x3FFF
 
-fit: $(ABS_BUILD)/fq_float.o
+fit: $(addprefix $(ABS_BUILD)/,$(WHOLE_ASM))
 	@mkdir -p $(ABS_BUILD)
 	@sed -e 's/^DATABANK   NAME=gpr3 .*/$(BIG_BANKS)/' -e 's/^CODEPAGE   NAME=page3 .*/$(BIG_PAGES)/' \
 	  $(LKR) >$(ABS_BUILD)/big.lkr
@@ -96,28 +96,24 @@ fit: $(ABS_BUILD)/fq_float.o
 	  gpvo $(ABS_BUILD)/$$u.o | awk -v u=$$u '/^Name/{n=$$2} /^Size of Section/{s=$$4} \
 	    /Executable code/{c+=s} /Uninitialized data/{d+=s} \
 	    END{printf "%s: the module alone needs %d bytes of data (of 368) and %d words of code (of 8192), before libsdcc\n", u, d, c/2}'; \
-	  if (cd $(ABS_BUILD) && gplink -m -s $(LKR) -o $$u.hex $$u.o fq_float.o $(P14LIB)/libsdcc.lib \
-	      $(P14LIB)/pic16f877.lib) >$(ABS_BUILD)/$$u.link 2>&1; then echo "$$u: LINKED ($(ABS_BUILD)/$$u.hex)"; \
-	  else echo "$$u: does not link:"; sed 's/^/  /' $(ABS_BUILD)/$$u.link; fi; \
-	  (cd $(ABS_BUILD) && gplink -m -s big.lkr -o $$u-big.hex $$u.o fq_float.o $(P14LIB)/libsdcc.lib \
-	      $(P14LIB)/pic16f877.lib >/dev/null 2>&1) || { echo "$$u: no link even with big.lkr"; exit 2; }; \
-	  echo "$$u: linked with big.lkr, it $$(python3 mapsum.py $(ABS_BUILD)/$$u-big.map $$u)"; \
+	  if (cd $(ABS_BUILD) && gplink -m -s $(LKR) -o $$u.hex $$u.o $(WHOLE_ASM) $(P14LIB)/libsdcc.lib \
+	      $(P14LIB)/pic16f877.lib) >$(ABS_BUILD)/$$u.link 2>&1; then \
+	    echo "$$u: links for the chip, it $$(python3 mapsum.py $(ABS_BUILD)/$$u.map $$u)"; \
+	  else echo "$$u: does not link:"; sed 's/^/  /' $(ABS_BUILD)/$$u.link; \
+	    (cd $(ABS_BUILD) && gplink -m -s big.lkr -o $$u-big.hex $$u.o $(WHOLE_ASM) $(P14LIB)/libsdcc.lib \
+	        $(P14LIB)/pic16f877.lib >/dev/null 2>&1) || { echo "$$u: no link even with big.lkr"; exit 2; }; \
+	    echo "$$u: linked with big.lkr, it $$(python3 mapsum.py $(ABS_BUILD)/$$u-big.map $$u)"; exit 1; fi; \
 	done
 
+# The four images rebuilt into a temporary folder, compared byte for byte (the .cod and .map name the
+# toolchain cache's paths: the hex files only).
 check:
 	@t=$$(mktemp -d); \
 	$(MAKE) -s --no-print-directory all IMAGES=$$t/images BUILD=$$t/build >/dev/null || { rm -rf $$t; exit 1; }; \
 	s=0; for n in $(IMAGES_BUILT); do f=pic16f877/$$n.hex; \
 	if cmp -s $$t/images/$$f $(IMAGES)/$$f; then echo "same: $$f"; \
 	else echo "DIFFERS from its sources: $(IMAGES)/$$f (run make -C firmware/float-q all)"; s=1; fi; done; \
-	rm -rf $$t; [ $$s = 0 ]
-	@mkdir -p $(ABS_BUILD); $(MAKE) -s --no-print-directory fit BUILD=$(BUILD) | tee $(ABS_BUILD)/fit.txt; \
-	s=0; for u in $(UNITS); do \
-	  if grep -q "^$$u: LINKED" $(ABS_BUILD)/fit.txt; then \
-	    echo "$$u now fits the chip: commit its image (README.md) and make this check compare it"; s=1; \
-	  elif ! grep -A3 "^$$u: does not link" $(ABS_BUILD)/fit.txt | grep -q "No target memory available"; then \
-	    echo "$$u fails to link for another reason than memory"; s=1; fi; \
-	done; rm -f $(ABS_BUILD)/fit.txt; [ $$s = 0 ] && echo "as documented: the whole float-q does not fit the PIC16F877's data memory"; exit $$s
+	rm -rf $$t; exit $$s
 
 clean:
 	rm -rf $(ABS_BUILD)

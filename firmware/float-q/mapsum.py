@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
 """Sums a gplink map's sections: program words and data bytes, the part from libsdcc (sections of
 objects other than the program's own module) apart, and float-q's own helpers (section fq_float and
-its scratch fq_fscratch, from fq_float.asm) apart from libsdcc. Used by the Makefile's `fit` target on maps
+its scratch fq_fscratch, from fq_float.asm) apart from libsdcc, and the whole float-q's other assembly
+(fq_cell.asm's cell access, fq_start.asm's start-up) apart from both. Used by the Makefile's `fit` target on maps
 linked against an oversized copy of the PIC16F877 linker script (big.lkr), to say how much the
 program needs where the real chip has no room for it."""
 import sys
 
 path, module = sys.argv[1], sys.argv[2]
-words = lib_words = data = lib_data = fq_words = fq_data = 0
+words = lib_words = data = lib_data = fq_words = fq_data = asm_words = 0
 FQ_SECTIONS = ("fq_float", "fq_fscratch")
+ASM_SECTIONS = ("fq_cell", "fq_start")
 on = False
 seen_share = False
 for line in open(path):
@@ -27,6 +29,8 @@ for line in open(path):
         words += size // 2 if kind == "code" else size // 2
         if name in FQ_SECTIONS:
             fq_words += size // 2
+        elif name in ASM_SECTIONS:
+            asm_words += size // 2
         elif not own:
             lib_words += size // 2
     elif where == "data":
@@ -41,5 +45,6 @@ for line in open(path):
         elif not own:
             lib_data += size
 print(f"needs {words} words of program memory ({100 * words / 8192:.0f} % of 8,192; "
-      f"fq_float.asm {fq_words}, libsdcc {lib_words}) and {data} bytes of data "
+      f"fq_float.asm {fq_words}, " + (f"fq_cell.asm and fq_start.asm {asm_words}, " if asm_words else "")
+      + f"libsdcc {lib_words}) and {data} bytes of data "
       f"({100 * data / 368:.0f} % of 368; fq_float.asm {fq_data}, libsdcc {lib_data})")
