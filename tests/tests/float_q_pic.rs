@@ -14,7 +14,8 @@ mod fq_twin;
 use cq_dev::{Dev, HIT_THRESHOLD, Mcu, OBSTACLE_THRESHOLD};
 use fq_twin::{ACTIONS, STATES, Twin};
 use tether_emulator::rng::Rng;
-use tether_protocol::{Body, LearnParams};
+use tether_protocol::{Body, Envelope, LearnParams, MAX_FRAME, encode};
+use tether_tests::repo_root;
 
 const CLEAR: u8 = 20;
 const NEAR: u8 = OBSTACLE_THRESHOLD + 10;
@@ -380,4 +381,22 @@ fn requests_during_learning_steps_are_all_answered() {
         "{steps} learning cycles in {cycles} cycles"
     );
     assert!(!dev.hw_stack_overflowed());
+}
+
+/// firmware/float-q/test/learn-start.frame, the scripted host of `tether budget --run` in
+/// firmware/float-q/README.md, is this test's LearnStart (seq 1) as the host encodes it.
+#[test]
+fn the_budget_runs_learn_start_frame_is_this_tests() {
+    let file = std::fs::read(repo_root().join("firmware/float-q/test/learn-start.frame"))
+        .expect("the frame file");
+    let mut wire = [0u8; MAX_FRAME];
+    let n = encode(
+        &Envelope {
+            seq: 1,
+            body: Body::LearnStart { params: params() },
+        },
+        &mut wire,
+    )
+    .expect("encodes");
+    assert_eq!(file, &wire[..n]);
 }
