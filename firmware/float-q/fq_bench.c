@@ -3,7 +3,7 @@
  * board layer beyond one pin: what the float learning step costs, for the
  * budget figures of README.md, with float-q's own float helpers
  * (fq_float.asm) and exp: the committed image float-q-bench (the whole
- * float-q, fq_pic16f877.c, does not fit the chip's data memory; this does).
+ * float-q, fq_pic16f877.c, is the image float-q).
  *
  * The loop runs learning steps back to back on states drawn from the PRNG
  * (an obstacle pattern, 15 folded into 7 as cq_main.c does), reward +1 for
