@@ -3,7 +3,7 @@
 # own IEEE-754 binary32 helpers and exp (fq_float.asm) in place of libsdcc's and sdcc's expf.
 #
 # The whole program (fq_pic16f877.c, image float-q) fits the chip: 365 of its 368 bytes of data,
-# 7,724 of its 8,192 words (README.md, "What it needs"); the learner alone is float-q-bench.
+# 7,719 of its 8,192 words (README.md, "What it needs"); the learner alone is float-q-bench.
 #
 #   make ops     ../images/pic16f877/float-q-ops.{hex,cod,map}: libsdcc's float helpers and sdcc's
 #                expf alone, timed one by one (the comparison)

@@ -60,8 +60,9 @@ typedef char fq_io_fits[(FQ_FSCRATCH + sizeof(struct fq_work) <= CQ_TX_BUF) ? 1 
 #include "../compact-q/cq_wire.c"
 #include "../compact-q/hal_pic16f877.c"
 
-/* Ticks a frame may stay unfinished before a due step goes on without it (the frame is then
- * dropped up to its delimiter): 2 to 3 ticks of 10 ms, more than the 12 ms a whole frame takes. */
+/* Ticks a frame may stay unfinished before a due step goes on without it (its bytes so far are then
+ * forgotten, and what comes next starts a new frame): 2 to 3 ticks of 10 ms, more than the 12 ms a
+ * whole frame takes. */
 #define FQ_FRAME_TICKS 3u
 static uint8_t fq_gate_tick;
 
@@ -80,7 +81,6 @@ static uint8_t fq_step_gate(void)
         return 0u;
     }
     rx_reset();
-    rx_flags = RXF_DISCARD;
     return 1u;
 }
 #define CQ_STEP_GATE fq_step_gate

@@ -400,3 +400,24 @@ fn the_budget_runs_learn_start_frame_is_this_tests() {
     .expect("encodes");
     assert_eq!(file, &wire[..n]);
 }
+
+/// A frame that stops half way (noise, or a host cut off) holds the learning steps back for 2 to 3
+/// timer ticks at most, then is forgotten: the steps go on and the next request is answered.
+#[test]
+fn a_frame_that_stops_half_way_does_not_stop_the_learning() {
+    let (mut dev, _) = Dev::booted_pic("float-q");
+    dev.keep_marks = true;
+    dev.set_sensors([CLEAR, CLEAR, CLEAR, CLEAR]);
+    assert_eq!(dev.request(1, Body::LearnStart { params: params() }), Body::Ack);
+    // Five bytes of a frame, no delimiter, then silence for two seconds.
+    dev.send_raw(&[0x05, 0x11, 0x22, 0x33, 0x44]);
+    let before = dev.marks.len();
+    dev.run(2 * Mcu::Pic.cycle_hz());
+    let steps = dev.marks.len() - before;
+    assert!((9..=11).contains(&steps), "{steps} learning cycles in 2 s");
+    assert!(matches!(
+        dev.request(2, Body::Ping { host_time_us: 9 }),
+        Body::Pong { host_time_us: 9, .. }
+    ));
+    assert_eq!(dev.c_global("hal_rx_lost"), 0);
+}
