@@ -414,6 +414,46 @@ fn the_default_runs_compact_q_on_the_emulated_pic() {
     assert!(String::from_utf8_lossy(&eval.stderr).contains("is an on-device run"));
 }
 
+/// experiments/alice-float-q-pic.toml: the committed float-q image on the emulated PIC, beta and tau
+/// from the file; its table reads as 45 binary32 cells; a learner that is not the image's is refused
+/// with what to change.
+#[test]
+fn float_q_runs_on_the_emulated_pic_and_a_mismatched_image_is_refused() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../experiments/alice-float-q-pic.toml");
+    let dir = scratch("float-q-pic").join("run");
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    // The file names its image relative to the repository root, where a user runs it.
+    let at_root = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_tether"))
+            .args(args)
+            .current_dir(root)
+            .env("RUST_BACKTRACE", "0")
+            .stdin(Stdio::null())
+            .output()
+            .unwrap()
+    };
+    let out = at_root(&["train", file, "-q", "--out", dir.to_str().unwrap(), "--set", "budget.minutes=3", "--set", "eval.minutes=1"]);
+    let text = ok(&out);
+    assert!(text.contains("alice-float-q-pic: float-q on alice-x-maze (seed 1), 3 minutes of learning"), "{text}");
+    let table: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("table.json")).unwrap()).unwrap();
+    assert_eq!(table["device_cells"].as_array().unwrap().len(), 180);
+    let values: Vec<f64> = table["table"]["values"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert_eq!(values.len(), 45);
+    assert!(values.iter().any(|v| v.fract() != 0.0), "float cells, not bytes: {values:?}");
+    let s = summary(&dir);
+    assert!(s["train"]["mean_return"].as_f64().unwrap() > 50.0, "{text}");
+    let config = std::fs::read_to_string(dir.join("config.toml")).unwrap();
+    assert!(config.contains("beta = 0.2") && config.contains("tau = 0.5"), "{config}");
+
+    let wrong_dir = scratch("float-q-wrong").join("run");
+    let wrong = at_root(&["train", "-q", "--out", wrong_dir.to_str().unwrap(), "--set", "device.image=firmware/images/pic16f877/float-q.hex"]);
+    assert!(!wrong.status.success());
+    let err = String::from_utf8_lossy(&wrong.stderr);
+    assert!(err.contains("the device runs `float-q`, the experiment's learner is `compact-q`"), "{err}");
+    let bad = tether(&["train", file, "--plan", "--set", "learner.tau=3"]);
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("tau = 3 must be 0 ..= 2.55"), "{}", String::from_utf8_lossy(&bad.stderr));
+}
+
 /// Taxi and Holland's maze save their generators between episodes too: their runs resume exactly.
 #[test]
 fn taxi_and_maze_runs_resume_as_unbroken_ones() {

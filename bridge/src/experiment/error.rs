@@ -79,6 +79,13 @@ pub enum ExperimentError {
         /// What is wrong.
         reason: String,
     },
+    /// The device of an on-device run failed or does not fit the experiment (the link, its handshake,
+    /// its firmware, a reply).
+    #[error("the device: {reason}")]
+    Device {
+        /// What happened, and what to do.
+        reason: String,
+    },
     /// The experiment's kind has no runner in this build.
     #[error("experiments of kind `{kind}` cannot run yet: {reason}")]
     Unsupported {

@@ -77,6 +77,7 @@ pub mod compare;
 pub mod config;
 pub mod curve;
 pub mod defaults;
+pub mod device_learner;
 pub mod direct;
 pub mod error;
 pub mod epuck_wired;

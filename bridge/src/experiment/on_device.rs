@@ -14,6 +14,7 @@
 //! device's own PolicySave / PolicyLoad keep a learned table across power cycles).
 
 use super::config::{Experiment, Kind};
+use super::device_learner::{ACTIONS, DeviceLearner, STATES};
 use super::error::ExperimentError;
 use super::minutes::{MINUTES, MINUTES_HEADER, MINUTES_PNG, MinuteCurve};
 use super::monitor::{Monitor, Progress};
@@ -21,7 +22,6 @@ use super::rundir::{self, CsvLog, write_atomic};
 use super::summary::{EvalFigures, Summary, TrainFigures};
 use super::{Budget, plot};
 use crate::learn::QTable;
-use crate::learn::compact_q::CompactQConfig;
 use crate::link::{EmulatedLink, Link, LinkProfile, TtyLink};
 use crate::onboard::{self, CLOSE_GRACE, Minute, Phase};
 use crate::session::{Session, SessionConfig};
@@ -31,74 +31,17 @@ use std::time::Duration;
 use tether_emulator::board::McuKind;
 use tether_emulator::world::{WIRED_WORLDS, wired_world};
 
-/// The learners that run on a device, as `[learner] name` gives them.
-pub const ON_DEVICE_LEARNERS: &[&str] = &["compact-q"];
 /// The firmware image of the default experiment, embedded so `tether train` runs from anywhere.
 const DEFAULT_IMAGE: &str = "firmware/images/pic16f877/compact-q.hex";
 const DEFAULT_IMAGE_BYTES: &[u8] = include_bytes!("../../../firmware/images/pic16f877/compact-q.hex");
 /// Where a run directory keeps the image it ran (a copy: the run records exactly what ran).
 const IMAGE_COPY: &str = "firmware.hex";
-/// compact-q's table: 15 states x 3 actions (the paper's Alice).
-const STATES: u8 = 15;
-const ACTIONS: u8 = 3;
 /// Learning cycles a minute at the default period (the paper's maximum reward per minute).
 const MINUTE: Duration = Duration::from_secs(60);
 /// Minutes of the moving mean in `minutes.csv` and the summary's "settled" figure.
 const WINDOW: usize = 5;
 /// Serial baud of the real PIC16F877 running compact-q (SPBRG 12, BRGH 1).
 const DEFAULT_BAUD: u32 = 19_200;
-
-/// `[learner]` of an on-device `compact-q`: the paper's parameters (section 5) and the control period.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct CompactQDevice {
-    /// Initial value of every cell.
-    pub q_init: u8,
-    /// Ceiling of a cell (240).
-    pub q_max: u8,
-    /// A cell at or above this gets no discounted future term (100).
-    pub theta_q: u8,
-    /// `v(y)` at or above this gives `gamma_high` (64).
-    pub v_high: u8,
-    /// Future term when `v(y) >= v_high` (2).
-    pub gamma_high: u8,
-    /// `v(y)` at or above this gives `gamma_low` (32).
-    pub v_low: u8,
-    /// Future term when `v_low <= v(y) < v_high` (1).
-    pub gamma_low: u8,
-    /// The learning cycle in ms (200: the paper's 5 Hz).
-    pub period_ms: u16,
-}
-
-impl Default for CompactQDevice {
-    fn default() -> Self {
-        let c = CompactQConfig::default();
-        Self {
-            q_init: c.q_init,
-            q_max: c.q_max,
-            theta_q: c.theta_q,
-            v_high: c.v_high,
-            gamma_high: c.gamma_high,
-            v_low: c.v_low,
-            gamma_low: c.gamma_low,
-            period_ms: 200,
-        }
-    }
-}
-
-impl CompactQDevice {
-    fn config(&self) -> CompactQConfig {
-        CompactQConfig {
-            q_init: self.q_init,
-            q_max: self.q_max,
-            theta_q: self.theta_q,
-            v_high: self.v_high,
-            gamma_high: self.gamma_high,
-            v_low: self.v_low,
-            gamma_low: self.gamma_low,
-        }
-    }
-}
 
 /// `[world]` of an on-device experiment: a world wired to the emulated board by name, no parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -118,25 +61,8 @@ pub fn resolve_params(
     let _: WiredWorldSpec = toml::Value::Table(world_params)
         .try_into()
         .map_err(|e| format!("[world] {world}: {e}"))?;
-    if !ON_DEVICE_LEARNERS.contains(&learner) {
-        return Err(format!("no on-device learner is called `{learner}`: use one of {}", ON_DEVICE_LEARNERS.join(", ")));
-    }
-    let spec: CompactQDevice =
-        toml::Value::Table(learner_params).try_into().map_err(|e| format!("[learner] {learner}: {e}"))?;
-    let back = |v: &dyn erased::Ser| v.table();
-    Ok((back(&WiredWorldSpec {}), back(&spec)))
-}
-
-/// Serialising a spec back into a TOML table (every field, defaults included).
-mod erased {
-    pub trait Ser {
-        fn table(&self) -> toml::Table;
-    }
-    impl<T: serde::Serialize> Ser for T {
-        fn table(&self) -> toml::Table {
-            toml::Table::try_from(self).unwrap_or_default()
-        }
-    }
+    let spec = DeviceLearner::from_params(learner, learner_params)?;
+    Ok((toml::Table::try_from(WiredWorldSpec {}).unwrap_or_default(), spec.table()))
 }
 
 /// An on-device run in progress.
@@ -144,7 +70,7 @@ pub struct OnDeviceRun {
     exp: Experiment,
     dir: PathBuf,
     session: Session<Box<dyn Link>>,
-    spec: CompactQDevice,
+    spec: DeviceLearner,
     minutes: Vec<Minute>,
     curve: MinuteCurve,
     csv: CsvLog,
@@ -160,23 +86,30 @@ impl std::fmt::Debug for OnDeviceRun {
 }
 
 fn device_err(e: impl std::fmt::Display) -> ExperimentError {
-    ExperimentError::Unsupported { kind: Kind::OnDevice.as_str(), reason: e.to_string() }
+    ExperimentError::Device { reason: e.to_string() }
 }
 
 impl OnDeviceRun {
     /// A fresh run of `exp` into `dir`: the run directory, the device opened and its handshake done.
     pub fn create(exp: &Experiment, dir: &Path) -> Result<Self, ExperimentError> {
-        let spec: CompactQDevice =
-            toml::Value::Table(exp.learner.params.clone()).try_into().map_err(|e| ExperimentError::BadParams {
-                what: "learner",
-                name: exp.learner.name.clone(),
-                message: e.to_string(),
-            })?;
+        let spec = DeviceLearner::from_params(&exp.learner.name, exp.learner.params.clone()).map_err(|message| {
+            ExperimentError::BadParams { what: "learner", name: exp.learner.name.clone(), message }
+        })?;
         rundir::create(dir)?;
         write_atomic(&dir.join(rundir::CONFIG), exp.to_toml()?.as_bytes())?;
         let link = open_link(exp, dir)?;
         let config = SessionConfig { timeout: Duration::from_millis(500), ..SessionConfig::default() };
         let session = Session::open(link, config).map_err(device_err)?;
+        let firmware = &session.info().firmware;
+        if firmware != spec.firmware() {
+            return Err(device_err(format!(
+                "the device runs `{firmware}`, the experiment's learner is `{}`: give [device] image = \
+                 the {} image (firmware/images/pic16f877/{}.hex), or flash it, or choose learner `{firmware}`",
+                exp.learner.name,
+                spec.firmware(),
+                spec.firmware()
+            )));
+        }
         Ok(Self {
             exp: exp.clone(),
             dir: dir.into(),
@@ -218,7 +151,7 @@ impl OnDeviceRun {
     }
 
     fn cycles_per_minute(&self) -> u64 {
-        MINUTE.as_millis() as u64 / u64::from(self.spec.period_ms.max(1))
+        MINUTE.as_millis() as u64 / u64::from(self.spec.period_ms().max(1))
     }
 
     /// Run one phase's minutes, each read from the device as it closes.
@@ -254,7 +187,7 @@ impl OnDeviceRun {
     pub fn learn(&mut self, monitor: &mut dyn Monitor) -> Result<bool, ExperimentError> {
         if !self.started {
             let seed = (self.exp.body.seed & u64::from(u32::MAX)) as u32;
-            let params = self.spec.config().learn_params(STATES, ACTIONS, self.spec.period_ms, seed);
+            let params = self.spec.learn_params(seed);
             self.session.learn_start(params).map_err(device_err)?;
             self.started = true;
             self.phase(Phase::Learn, self.learn_minutes(), monitor)?;
@@ -271,11 +204,15 @@ impl OnDeviceRun {
         put_robot_at_start(self.session.link_mut());
         self.phase(Phase::Test, self.test_minutes(), monitor)?;
         let table = onboard::read_table(&mut self.session).map_err(device_err)?;
-        let q = QTable {
-            states: usize::from(STATES),
-            actions: usize::from(ACTIONS),
-            values: table.iter().map(|&v| f64::from(v)).collect(),
-        };
+        let values = self.spec.values(&table).ok_or_else(|| {
+            device_err(format!(
+                "the device's table is {} bytes, not the {} cells of `{}`",
+                table.len(),
+                usize::from(STATES) * usize::from(ACTIONS),
+                self.exp.learner.name
+            ))
+        })?;
+        let q = QTable { states: usize::from(STATES), actions: usize::from(ACTIONS), values };
         write_atomic(
             &self.dir.join(rundir::TABLE),
             serde_json::to_string_pretty(&serde_json::json!({"device_cells": table, "table": q}))
