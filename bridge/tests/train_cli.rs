@@ -311,6 +311,7 @@ fn plan_prints_the_resolved_default_and_list_the_registry() {
         list.contains("frozen-lake") && list.contains("q-learning"),
         "{list}"
     );
+    assert!(list.contains("  float-q          firmware/float-q") && list.contains("alice-x-maze"), "{list}");
 }
 
 /// experiments/frozen-lake-q.toml: Q-learning reaches the goal of the slippery lake about as often as the

@@ -3,7 +3,7 @@ use super::progress::Bar;
 use anyhow::{Context, Result};
 use std::path::PathBuf;
 use tether_bridge::experiment::overrides::{self, Assignment};
-use tether_bridge::experiment::{Experiment, defaults, kinds, learners, load_file, rundir, worlds};
+use tether_bridge::experiment::{Experiment, defaults, device_learner, kinds, learners, load_file, rundir, worlds};
 
 /// Train a learner on a world as an experiment file says, into a run directory.
 ///
@@ -158,5 +158,10 @@ fn list() {
     println!("learners ([learner] name = ...):");
     for l in learners::LEARNERS {
         println!("  {:<16} {}", l.name, l.about);
+    }
+    println!("on the device (kind = \"on-device\", [device] image = the learner's firmware):");
+    println!("  worlds: {}", tether_emulator::world::WIRED_WORLDS.join(", "));
+    for (name, about) in device_learner::ABOUT {
+        println!("  {name:<16} {about}");
     }
 }

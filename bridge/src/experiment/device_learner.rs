@@ -13,6 +13,11 @@ use tether_protocol::LearnParams;
 
 /// The learners that run on a device, as `[learner] name` gives them.
 pub const ON_DEVICE_LEARNERS: &[&str] = &["compact-q", "float-q"];
+/// Each on-device learner with its keys, for `tether train --list`.
+pub const ABOUT: &[(&str, &str)] = &[
+    ("compact-q", "firmware/compact-q, the paper's integer learner: q_init, q_max, theta_q, v_high, gamma_high, v_low, gamma_low, period_ms"),
+    ("float-q", "firmware/float-q, the paper's float comparison (Boltzmann, gamma 0.9): beta (0.2), tau (0.5), q_init, period_ms"),
+];
 /// Alice's table: 15 states x 3 actions (the paper's robot, both learners).
 pub const STATES: u8 = 15;
 /// Alice's actions.
