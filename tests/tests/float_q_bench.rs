@@ -8,7 +8,7 @@
 use tether_emulator::image::pic14::parse_hex;
 use tether_emulator::pic14::{Pic16f877, RunStop};
 use tether_emulator::power_on_ram::PowerOnRam;
-use tether_tests::repo_root;
+use tether_tests::{gplink_symbol as symbol, repo_root};
 
 mod fq_twin;
 
@@ -26,20 +26,6 @@ const STEP_LIMIT: u64 = 200_000;
 const CYCLE_PERIOD: u64 = 200_000;
 /// Bytes of one action's row (15 floats), one array per action on the device.
 const ROW_BYTES: u16 = 60;
-
-fn symbol(map: &str, name: &str, kind: &str) -> u16 {
-    map.lines()
-        .find_map(|line| {
-            let mut f = line.split_whitespace();
-            match (f.next(), f.next(), f.next()) {
-                (Some(n), Some(a), Some(k)) if n == name && k == kind => a
-                    .strip_prefix("0x")
-                    .and_then(|h| u16::from_str_radix(h, 16).ok()),
-                _ => None,
-            }
-        })
-        .unwrap_or_else(|| panic!("{name} ({kind}) in the map"))
-}
 
 /// The device's table, `q[state][action]`, from its three row arrays.
 fn device_table(board: &Pic16f877, rows: &[u16; ACTIONS]) -> [[u32; ACTIONS]; STATES] {

@@ -9,7 +9,7 @@
 use tether_emulator::image::pic14::parse_hex;
 use tether_emulator::pic14::{Pic16f877, Port, RunStop};
 use tether_emulator::rng::Rng;
-use tether_tests::repo_root;
+use tether_tests::{gplink_symbol as symbol, repo_root};
 
 mod fq_twin;
 
@@ -48,21 +48,6 @@ const SEED: u64 = 0xF10A_7E57;
 const HW_STACK_LEVELS: u8 = 8;
 /// exp's largest error against f64, in units in the last place of f32 (measured: see the test).
 const EXP_MAX_ULP: f64 = 2.0;
-
-/// A symbol's address in a gplink map (`name 0xADDR data|program ...`).
-fn symbol(map: &str, name: &str, kind: &str) -> u16 {
-    map.lines()
-        .find_map(|line| {
-            let mut f = line.split_whitespace();
-            match (f.next(), f.next(), f.next()) {
-                (Some(n), Some(a), Some(k)) if n == name && k == kind => a
-                    .strip_prefix("0x")
-                    .and_then(|h| u16::from_str_radix(h, 16).ok()),
-                _ => None,
-            }
-        })
-        .unwrap_or_else(|| panic!("{name} ({kind}) in the map"))
-}
 
 /// The device's results of one pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
