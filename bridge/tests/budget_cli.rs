@@ -412,3 +412,34 @@ fn io_server_epuck_static_lines() {
     assert_eq!(v["static"]["flash"]["used"], 7_972);
     assert_eq!(v["static"]["ram"]["used"], 409);
 }
+
+/// `tether budget` on every committed image (the ELF of an AVR one, the HEX of a PIC one): the two
+/// Arduino-style lines, and within the chip (docs/BUDGET.md, "Every committed image").
+#[test]
+fn every_committed_image_has_its_static_lines() {
+    let images = Path::new(env!("CARGO_MANIFEST_DIR")).join("../firmware/images");
+    let mut seen = 0;
+    for (mcu, ext, first) in [("atmega328p", "elf", "Sketch uses "), ("pic16f877", "hex", "Program uses ")] {
+        let mut files: Vec<_> = std::fs::read_dir(images.join(mcu))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == ext))
+            .collect();
+        files.sort();
+        for file in files {
+            let path = file.to_str().unwrap();
+            let text = ok(&budget(&[path]));
+            let mut lines = text.lines();
+            assert!(lines.next().is_some_and(|l| l.starts_with(first)), "{path}: {text}");
+            assert!(lines.next().is_some_and(|l| l.contains("leaving")), "{path}: {text}");
+            let v = json(&budget(&["--json", path]));
+            let program = if mcu == "pic16f877" { "program_words" } else { "flash" };
+            for part in [program, "ram"] {
+                let (used, total) = (v["static"][part]["used"].as_u64(), v["static"][part]["total"].as_u64());
+                assert!(used.is_some() && used <= total, "{path}: {part} {used:?} of {total:?}");
+            }
+            seen += 1;
+        }
+    }
+    assert!(seen >= 14, "{seen} images");
+}
