@@ -22,6 +22,7 @@ robust_images! {
     crawler_q: "atmega328p/crawler-q.elf", Wire::CrawlerQ;
     compact_q_avr: "atmega328p/compact-q.elf", Wire::CompactQ(compact_q::AVR);
     compact_q_pic: "pic16f877/compact-q.hex", Wire::CompactQ(compact_q::PIC);
+    float_q_pic: "pic16f877/float-q.hex", Wire::CompactQ(compact_q::FLOAT_Q_PIC);
     io_server_alice_pic: "pic16f877/io-server-alice.hex", Wire::IoServer(io_server::ALICE_PIC);
     float_q_ops_pic: "pic16f877/float-q-ops.hex", Wire::Quiet(quiet::FLOAT_Q_OPS);
     float_q_bench_pic: "pic16f877/float-q-bench.hex", Wire::Quiet(quiet::FLOAT_Q_BENCH);

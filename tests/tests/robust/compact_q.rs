@@ -3,15 +3,17 @@
 //! those it takes are checked as postcard does; LearnStart's values and QTableRead's range are refused
 //! with OutOfRange. compact-q keeps no error counters (its RewardStats are the learner's reward sums per
 //! minute); what it does count, bytes its receive ring lost (`hal_rx_lost`), must stay 0.
+//!
+//! float-q (firmware/float-q) is cq_main.c, cq_wire.c and the board layer built with its own sizes
+//! around a float learner, so it is this model with its [`CompactQSpec`]: its frame limit, its table of
+//! 180 bytes, 31 minutes of sums, and a [`Pace`] for its 28 ms learning step.
 
 use tether_emulator::rng::Rng;
 use tether_protocol::{Body, Envelope, ErrorCode, LearnParams, PinMode};
 
 use super::chip::Chip;
-use super::tether::{Expect, Host, Model, Tally, index_of};
+use super::tether::{Expect, Host, Model, Pace, Tally, index_of};
 
-/// Cells of the table.
-const CELLS: u16 = 45;
 /// Body indexes compact-q takes.
 const TAKEN: [u8; 8] = [0, 2, 25, 26, 27, 28, 29, 31];
 /// Indexes past the message set.
@@ -25,17 +27,63 @@ const MINUTE_SUM_MAX: u16 = 300;
 /// Sensor readings during the run (front, front-left, front-right, rear), top 8 bits of the ADC.
 const SENSORS: [u8; 4] = [30, 100, 20, 180];
 
-/// What differs between the compact-q images.
+/// What differs between the images built on compact-q's main loop and wire path.
 #[derive(Debug, Clone, Copy)]
 pub struct CompactQSpec {
+    /// Identity's firmware name.
+    pub name: &'static str,
     /// Cycles of one byte on the wire (PIC: 19,231 baud at 1 MHz instruction cycles; AVR 117,647 baud).
     pub byte_cycles: u64,
+    /// The frame buffer, decoded bytes (`CQ_RX_BUF`).
+    pub rx_buf: usize,
+    /// QTableChunk's `total`: the table's cells (compact-q: one byte each) or bytes (`CQ_TABLE_BYTES`).
+    pub table: u16,
+    /// The largest value of a table byte (compact-q: a cell at most q_max, 240); float-q's are the
+    /// bytes of binary32 cells, any value.
+    pub byte_max: u8,
+    /// Minutes of sums the EEPROM keeps (`CQ_EE_MINUTES`): RewardStats' total at most.
+    pub minutes: u16,
+    /// Pacing beyond a piece at a time (a learning step long enough to overrun the ring).
+    pub pace: Option<Pace>,
 }
 
 /// firmware/images/pic16f877/compact-q.hex.
-pub const PIC: CompactQSpec = CompactQSpec { byte_cycles: 520 };
+pub const PIC: CompactQSpec = CompactQSpec {
+    name: "compact-q",
+    byte_cycles: 520,
+    ..AVR
+};
 /// firmware/images/atmega328p/compact-q.elf.
-pub const AVR: CompactQSpec = CompactQSpec { byte_cycles: 1_360 };
+pub const AVR: CompactQSpec = CompactQSpec {
+    name: "compact-q",
+    byte_cycles: 1_360,
+    rx_buf: 24,
+    table: 45,
+    byte_max: 240,
+    minutes: 96,
+    pace: None,
+};
+/// firmware/images/pic16f877/float-q.hex: `CQ_RX_BUF` 21, `HAL_RING` 24 (23 bytes held: the ring is
+/// full when its head is one behind its tail), 45 binary32 cells, 31 minutes. Its learning step
+/// (`cq_step`) reads nothing for at most 28,116 cycles (firmware/float-q/README.md, "Learning step":
+/// `float_q_bench.rs`, `float_q_pic.rs`), and a step may start whenever no frame is being stored
+/// (its step gate holds one back only while a frame it stores comes in): so runs of at most 23 bytes,
+/// the ring's hold, and 40,000 cycles of quiet after one that earns no reply (the step, the bytes'
+/// interrupts during it, and the drain of 23 bytes, with a margin). Every cut falls where its decoder
+/// drops an oversize frame: 23 non-zero bytes outgrow its 21-byte buffer (the first is a COBS code,
+/// each next stores one byte), so a run cut at 23 has either ended or overflowed.
+pub const FLOAT_Q_PIC: CompactQSpec = CompactQSpec {
+    name: "float-q",
+    byte_cycles: 520,
+    rx_buf: 21,
+    table: 180,
+    byte_max: 255,
+    minutes: 31,
+    pace: Some(Pace {
+        piece: 23,
+        quiet: 40_000,
+    }),
+};
 
 /// The paper's parameters (section 5) with a seed.
 pub fn paper_params(seed: u32) -> LearnParams {
@@ -72,8 +120,9 @@ impl CompactQ {
     }
 }
 
-/// What compact-q answers a frame with a good CRC (`payload`), per cq_main.c's `request`.
-fn predict(payload: &[u8], identity: &Body) -> Expect {
+/// What compact-q answers a frame with a good CRC (`payload`), per cq_main.c's `request`, with a table
+/// of `table` bytes.
+fn predict(payload: &[u8], identity: &Body, table: u16) -> Expect {
     let error = |seq, code| {
         Expect::Exact(Envelope {
             seq,
@@ -109,7 +158,7 @@ fn predict(payload: &[u8], identity: &Body) -> Expect {
         // No policy is saved during the run.
         Body::PolicyLoad => error(seq, ErrorCode::OutOfRange),
         Body::LearnStop | Body::PolicySave => exact(Body::Ack),
-        Body::QTableRead { offset, len } if offset > CELLS || len > CHUNK_CAP => {
+        Body::QTableRead { offset, len } if offset > table || len > CHUNK_CAP => {
             error(seq, ErrorCode::OutOfRange)
         }
         body => Expect::Reply(seq, body),
@@ -118,7 +167,7 @@ fn predict(payload: &[u8], identity: &Body) -> Expect {
 
 impl Model for CompactQ {
     fn decoder_buf(&self) -> usize {
-        24
+        self.spec.rx_buf
     }
     fn byte_cycles(&self) -> u64 {
         self.spec.byte_cycles
@@ -128,10 +177,14 @@ impl Model for CompactQ {
         // line carries back, and the ring then drops input (counted in hal_rx_lost), as on a real link.
         true
     }
+    fn pace(&self) -> Option<Pace> {
+        self.spec.pace
+    }
     fn prepare(&mut self, host: &mut Host, boot: &Envelope) {
         assert!(
-            matches!(boot.body, Body::Identity { .. }),
-            "boot message {boot:?}"
+            matches!(&boot.body, Body::Identity { firmware, .. } if firmware.as_str() == self.spec.name),
+            "boot message {boot:?}: not {}",
+            self.spec.name
         );
         self.identity = Some(boot.body.clone());
         for (ch, level) in SENSORS.into_iter().enumerate() {
@@ -156,6 +209,7 @@ impl Model for CompactQ {
         );
     }
     fn refused(&mut self, rng: &mut Rng) -> (Body, ErrorCode) {
+        let t = self.spec.table;
         let mut p = paper_params(rng.next_u64() as u32);
         match rng.below(9) {
             0 => {
@@ -180,14 +234,14 @@ impl Model for CompactQ {
             4 => p.period_ms = 60_001 + rng.below(5_535) as u16,
             5 => {
                 let body = Body::QTableRead {
-                    offset: 46 + rng.below(65_490) as u16,
+                    offset: t + 1 + rng.below(65_535 - u64::from(t)) as u16,
                     len: rng.below(33) as u8,
                 };
                 return (body, ErrorCode::OutOfRange);
             }
             6 => {
                 let body = Body::QTableRead {
-                    offset: rng.below(46) as u16,
+                    offset: rng.below(u64::from(t) + 1) as u16,
                     len: 33 + rng.below(223) as u8,
                 };
                 return (body, ErrorCode::OutOfRange);
@@ -222,7 +276,7 @@ impl Model for CompactQ {
             },
             1 => Body::IdentityRequest,
             2 => Body::QTableRead {
-                offset: rng.below(46) as u16,
+                offset: rng.below(u64::from(self.spec.table) + 1) as u16,
                 len: rng.below(33) as u8,
             },
             _ => Body::RewardStatsRead {
@@ -240,13 +294,17 @@ impl Model for CompactQ {
         }
     }
     fn unplanned(&mut self, payload: &[u8]) -> Expect {
-        predict(payload, self.identity.as_ref().expect("booted"))
+        predict(
+            payload,
+            self.identity.as_ref().expect("booted"),
+            self.spec.table,
+        )
     }
     fn changes_state(&self, payload: &[u8]) -> bool {
         // A valid LearnStart restarts the run, LearnStop / PolicySave change its mode or the EEPROM.
         let id = Body::Ack;
         matches!(
-            predict(payload, &id),
+            predict(payload, &id, self.spec.table),
             Expect::Reply(_, Body::LearnStart { .. })
                 | Expect::Exact(Envelope {
                     body: Body::Ack,
@@ -287,13 +345,14 @@ impl Model for CompactQ {
                             values,
                         },
                     ) => {
-                        assert_eq!((o, *total), (offset, CELLS));
+                        let table = self.spec.table;
+                        assert_eq!((o, *total), (offset, table));
                         assert_eq!(
                             values.len(),
-                            usize::from(*len).min(usize::from(CELLS - offset))
+                            usize::from(*len).min(usize::from(table - offset))
                         );
                         assert!(
-                            values.iter().all(|&q| q <= 240),
+                            values.iter().all(|&q| q <= self.spec.byte_max),
                             "a cell above q_max: {values:?}"
                         );
                     }
@@ -306,6 +365,7 @@ impl Model for CompactQ {
                         },
                     ) => {
                         assert_eq!(f, first_minute);
+                        assert!(*total_minutes <= self.spec.minutes, "{total_minutes} minutes");
                         let n = total_minutes.saturating_sub(*first_minute).min(STATS_CAP);
                         assert_eq!(sums.len(), usize::from(n));
                         assert!(sums.iter().all(|s| s.unsigned_abs() <= MINUTE_SUM_MAX));

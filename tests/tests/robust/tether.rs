@@ -25,6 +25,8 @@ pub const ERROR_CODES: usize = 6;
 
 /// The firmware's frame decoder, mirrored on the host with the same buffer size.
 pub enum Mirror {
+    /// float-q (its CQ_RX_BUF).
+    B21(Decoder<21>),
     /// compact-q (CQ_RX_BUF).
     B24(Decoder<24>),
     /// firmware/lib with TETHER_STREAM_BUF 32.
@@ -36,9 +38,10 @@ pub enum Mirror {
 }
 
 impl Mirror {
-    /// A decoder of `n` bytes (24, 32, 48 or 64).
+    /// A decoder of `n` bytes (21, 24, 32, 48 or 64).
     pub fn new(n: usize) -> Self {
         match n {
+            21 => Mirror::B21(Decoder::new()),
             24 => Mirror::B24(Decoder::new()),
             32 => Mirror::B32(Decoder::new()),
             48 => Mirror::B48(Decoder::new()),
@@ -49,6 +52,7 @@ impl Mirror {
 
     fn push(&mut self, b: u8) -> Option<Result<Vec<u8>, FrameError>> {
         let r = match self {
+            Mirror::B21(d) => d.push(b),
             Mirror::B24(d) => d.push(b),
             Mirror::B32(d) => d.push(b),
             Mirror::B48(d) => d.push(b),
@@ -69,6 +73,26 @@ pub enum Expect {
     Any(u8),
 }
 
+/// The pacing a firmware needs beyond one delimited piece at a time: it stops reading its receive
+/// ring for a while now and then (float-q's learning step, 28 ms at 19200 baud: 54 bytes' time), and a
+/// run of bytes longer than its ring that arrives meanwhile would lose bytes. A host that obeys it
+/// never overruns the ring:
+/// - it sends at most `piece` bytes at once (what the ring holds while the firmware reads none);
+/// - after a run whose last byte earns a reply, the reply shows the firmware has read the run, so the
+///   next may follow it; after one whose last byte earns none (the middle of an oversize frame being
+///   dropped, the delimiter that ends it, an empty frame), it waits `quiet` cycles from the run's last
+///   byte (at least the longest time the firmware reads nothing, and the time to drain the ring);
+/// - it cuts a run only where the firmware's decoder holds no frame it is storing (idle, or dropping
+///   an oversize one to its delimiter): a frame that stopped half way would be forgotten after a few
+///   ticks (float-q's step gate), which the mirror decoder does not follow. The driver checks this.
+#[derive(Debug, Clone, Copy)]
+pub struct Pace {
+    /// The longest run of bytes sent at once.
+    pub piece: usize,
+    /// Cycles of quiet after a run whose last byte earns no reply.
+    pub quiet: u64,
+}
+
 /// What an image's firmware answers, as the host predicts it.
 pub trait Model {
     /// The firmware's frame buffer (the mirror decoder's size).
@@ -79,6 +103,11 @@ pub trait Model {
     /// link with a small receive ring); otherwise a whole unit goes at once, and now and then the next
     /// unit follows hard on it.
     fn piecewise(&self) -> bool;
+    /// Pacing beyond [`piecewise`](Self::piecewise)'s (pieces cut to a length, quiet after some): none
+    /// unless the firmware stops reading its ring for longer than a piece takes.
+    fn pace(&self) -> Option<Pace> {
+        None
+    }
     /// Set up the run after the boot message (sensors, a learning run to keep going).
     fn prepare(&mut self, host: &mut Host, boot: &Envelope);
     /// A valid request the image must refuse, and the Error it earns.
@@ -228,6 +257,10 @@ pub struct Tally {
     pub replies: u64,
     /// Random payloads whose reply was only seq-checked.
     pub any: u64,
+    /// Runs cut from a longer piece by the model's [`Pace`].
+    pub cuts: u64,
+    /// Quiet waits after a run that earned no reply ([`Pace::quiet`]).
+    pub quiet: u64,
 }
 
 /// A valid request sent on purpose, as the stream planned it.
@@ -257,6 +290,11 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
     let mut longest = 0u64;
     // The previous unit's checked request, for a retry.
     let mut last_checked: Option<(u8, Body)> = None;
+    let pace = model.pace();
+    // The mirror holds a frame it is storing (its bytes so far, no delimiter yet, not dropping it).
+    let mut mid_frame = false;
+    // The mirror drops bytes up to the next delimiter (an oversize frame).
+    let mut discarding = false;
 
     for unit in 0..frames {
         seq = seq.wrapping_add(1);
@@ -357,15 +395,37 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
         if class != 5 {
             last_checked = None;
         }
-        let pieces: Vec<&[u8]> = if model.piecewise() {
+        let mut pieces: Vec<&[u8]> = if model.piecewise() {
             bytes.split_inclusive(|&b| b == 0).collect()
         } else {
             vec![&bytes[..]]
         };
+        if let Some(p) = pace {
+            let whole = pieces.len();
+            pieces = pieces.into_iter().flat_map(|x| x.chunks(p.piece)).collect();
+            tally.cuts += (pieces.len() - whole) as u64;
+        }
         for piece in pieces {
+            assert!(
+                pace.is_none() || !mid_frame,
+                "{}: unit {unit}: the pace cuts a frame the firmware is storing (it forgets one that \
+                 stops half way): {piece:02x?}",
+                host.chip.name
+            );
+            // Whether the run's last byte earns a reply.
+            let mut last_earns = false;
             // Predict the replies from the same decoder the device runs.
             for &b in piece {
-                let Some(result) = mirror.push(b) else {
+                last_earns = false;
+                let pushed = mirror.push(b);
+                if b == 0 {
+                    (mid_frame, discarding) = (false, false);
+                } else if let Some(Err(FrameError::Oversize { .. })) = pushed {
+                    (mid_frame, discarding) = (false, true);
+                } else if !discarding {
+                    mid_frame = true;
+                }
+                let Some(result) = pushed else {
                     continue;
                 };
                 let want = match result {
@@ -414,6 +474,7 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
                     tally.any += 1;
                 }
                 expected.push_back(want);
+                last_earns = true;
             }
             host.send_raw(piece);
             // Now and then the next unit follows at once, while the device is still answering this one.
@@ -446,6 +507,15 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
                 host.run(step);
             }
             longest = longest.max(host.chip.cycles() - sent_at);
+            // Nothing shows the firmware has read this run: quiet from its last byte on the wire.
+            if let Some(p) = pace
+                && !last_earns
+            {
+                tally.quiet += 1;
+                let until = sent_at + piece.len() as u64 * byte + p.quiet;
+                let now = host.chip.cycles();
+                host.run(until.saturating_sub(now));
+            }
             host.run(step);
             take_reports(host, model);
             let lost = model.input_lost(&host.chip);
@@ -505,7 +575,7 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
         "{frames} units ({} sent hard on the previous one, {} checked ones retried with their seq): {} random, {} corrupted ({} whole after all), {} oversize, \
          {} random payloads with a good CRC, {} refused, {} checked; {} replies checked ({} by seq only), {} bytes out; \
          Error replies predicted: bad CRC {}, undecodable {}, unknown {}, out of range {}, busy {}, too long {}; \
-         empty frames {}; the longest wait for a piece's replies {longest} cycles ({:.1} ms); {counts}",
+         empty frames {}; the longest wait for a piece's replies {longest} cycles ({:.1} ms){}; {counts}",
         tally.bursts,
         tally.retried,
         tally.random,
@@ -526,6 +596,13 @@ pub fn drive(host: &mut Host, model: &mut dyn Model, frames: u64, seed: u64) -> 
         tally.errors[5],
         tally.empty,
         longest as f64 * 1e3 / host.chip.board().cycle_hz() as f64,
+        match pace {
+            Some(p) => format!(
+                "; paced: runs of at most {} bytes ({} pieces cut), {} quiet waits of {} cycles",
+                p.piece, tally.cuts, tally.quiet, p.quiet
+            ),
+            None => String::new(),
+        },
     )
 }
 
