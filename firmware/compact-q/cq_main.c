@@ -620,6 +620,10 @@ int main(void)
         if (cycle_due()) {
 #endif
             cq_step();
+            /* And may note when a step ended (float-q: its gate times a stalled frame from there). */
+#ifdef CQ_STEP_DONE
+            CQ_STEP_DONE();
+#endif
         }
         ee_service();
         if (ee_q_len == 0u) {

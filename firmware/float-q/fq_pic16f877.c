@@ -84,5 +84,9 @@ static uint8_t fq_step_gate(void)
     return 1u;
 }
 #define CQ_STEP_GATE fq_step_gate
+/* A step reads no byte for 28 ms, nearly 3 ticks: a frame whose first byte is read just after it would
+ * look stalled against the tick of the gate's last look before it, and be forgotten (the robustness
+ * harness found a request's first byte lost so). Its stall is timed from the step's end. */
+#define CQ_STEP_DONE() (fq_gate_tick = hal_ticks)
 
 #include "../compact-q/cq_main.c"

@@ -421,3 +421,31 @@ fn a_frame_that_stops_half_way_does_not_stop_the_learning() {
     ));
     assert_eq!(dev.c_global("hal_rx_lost"), 0);
 }
+
+/// A request whose first byte is read just as a learning step ends is answered: the step gate times a
+/// stalled frame from the step's end (`CQ_STEP_DONE`), not from its last look before the step, 28 ms
+/// (nearly 3 ticks) earlier, which forgot that byte and answered the rest as a bad frame (found by the
+/// robustness harness, `tests/tests/robust_images.rs`).
+#[test]
+fn a_request_read_as_a_step_ends_is_answered() {
+    let (mut dev, _) = Dev::booted_pic("float-q");
+    dev.set_sensors([CLEAR, CLEAR, CLEAR, CLEAR]);
+    assert_eq!(dev.request(1, Body::LearnStart { params: params() }), Body::Ack);
+    let byte = Mcu::Pic.byte_cycles();
+    // Its first byte complete from 1,000 cycles before the next step's end (the next step starts
+    // 200 ms after this one, and takes 27,537 to 28,095 cycles) to 500 after, 25 cycles apart.
+    for i in 0..60u64 {
+        let step = dev.step_cycles(1)[0];
+        let lead = 200_000 - step + 27_800 + i * 25 - 1_000 - byte;
+        dev.run(lead);
+        let seq = 2 + i as u8;
+        assert!(
+            matches!(
+                dev.request(seq, Body::Ping { host_time_us: seq.into() }),
+                Body::Pong { host_time_us, .. } if host_time_us == u32::from(seq)
+            ),
+            "the Ping sent {lead} cycles after a step's end"
+        );
+    }
+    assert_eq!(dev.c_global("hal_rx_lost"), 0);
+}
