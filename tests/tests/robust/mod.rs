@@ -41,7 +41,7 @@ pub const DEFAULT_SEED: u64 = 0x7E7E_5EED;
 pub enum Wire {
     /// io-server's tether protocol (pins, servos, robot steps, error counters).
     IoServer(io_server::IoServerSpec),
-    /// compact-q's supervision commands, learning all along.
+    /// compact-q's supervision commands, learning all along (compact-q, and float-q on its main loop).
     CompactQ(compact_q::CompactQSpec),
     /// crawler-q: learning on its own, its table reported unasked.
     CrawlerQ,
