@@ -430,7 +430,10 @@ fn a_frame_that_stops_half_way_does_not_stop_the_learning() {
 fn a_request_read_as_a_step_ends_is_answered() {
     let (mut dev, _) = Dev::booted_pic("float-q");
     dev.set_sensors([CLEAR, CLEAR, CLEAR, CLEAR]);
-    assert_eq!(dev.request(1, Body::LearnStart { params: params() }), Body::Ack);
+    assert_eq!(
+        dev.request(1, Body::LearnStart { params: params() }),
+        Body::Ack
+    );
     let byte = Mcu::Pic.byte_cycles();
     // Its first byte complete from 1,000 cycles before the next step's end (the next step starts
     // 200 ms after this one, and takes 27,537 to 28,095 cycles) to 500 after, 25 cycles apart.

@@ -365,7 +365,10 @@ impl Model for CompactQ {
                         },
                     ) => {
                         assert_eq!(f, first_minute);
-                        assert!(*total_minutes <= self.spec.minutes, "{total_minutes} minutes");
+                        assert!(
+                            *total_minutes <= self.spec.minutes,
+                            "{total_minutes} minutes"
+                        );
                         let n = total_minutes.saturating_sub(*first_minute).min(STATS_CAP);
                         assert_eq!(sums.len(), usize::from(n));
                         assert!(sums.iter().all(|s| s.unsigned_abs() <= MINUTE_SUM_MAX));
