@@ -52,6 +52,20 @@ pub const FLOAT_Q_BENCH: QuietSpec = QuietSpec {
     ..FLOAT_Q_OPS
 };
 
+/// One unit of disturbance: 1-40 random bytes and a 0 pushed into the UART, one input pin set at random,
+/// one ADC channel set to a random voltage; the bytes sent and the cycle their line time ends.
+fn disturb(chip: &mut Chip, spec: &QuietSpec, rng: &mut Rng) -> (u64, u64) {
+    let n = 1 + rng.below(40) as usize;
+    let mut noise: Vec<u8> = (0..n).map(|_| rng.next_u64() as u8).collect();
+    noise.push(0);
+    chip.board().push_uart_input(&noise);
+    let pin = spec.inputs[rng.below(spec.inputs.len() as u64) as usize];
+    chip.board().set_pin(pin, rng.below(2) == 0).expect("an input pin");
+    let ch = rng.below(u64::from(spec.adc_channels)) as u8;
+    chip.board().set_adc_voltage(ch, rng.unit() * 5.0).expect("an ADC channel");
+    (noise.len() as u64, chip.cycles() + noise.len() as u64 * spec.byte_cycles)
+}
+
 /// Feeds `frames` pieces of noise while watching the marker; returns what to print. `reference` is
 /// the same image left alone, run alongside when the spec has no repeating loop.
 pub fn drive(
@@ -78,20 +92,8 @@ pub fn drive(
     let mut loops = 0u64;
     let mut bytes = 0u64;
     for unit in 0..frames {
-        let n = 1 + rng.below(40) as usize;
-        let mut noise: Vec<u8> = (0..n).map(|_| rng.next_u64() as u8).collect();
-        noise.push(0);
-        bytes += noise.len() as u64;
-        chip.board().push_uart_input(&noise);
-        let pin = spec.inputs[rng.below(spec.inputs.len() as u64) as usize];
-        chip.board()
-            .set_pin(pin, rng.below(2) == 0)
-            .expect("an input pin");
-        let ch = rng.below(u64::from(spec.adc_channels)) as u8;
-        chip.board()
-            .set_adc_voltage(ch, rng.unit() * 5.0)
-            .expect("an ADC channel");
-        let end = chip.cycles() + noise.len() as u64 * spec.byte_cycles;
+        let (sent, end) = disturb(chip, spec, &mut rng);
+        bytes += sent;
         chip.run_until(end);
         edges.clear();
         chip.board().drain_pin_edges(&mut edges);
@@ -150,20 +152,8 @@ fn drive_against(
     let mut toggles = 0u64;
     let mut bytes = 0u64;
     for unit in 0..frames {
-        let n = 1 + rng.below(40) as usize;
-        let mut noise: Vec<u8> = (0..n).map(|_| rng.next_u64() as u8).collect();
-        noise.push(0);
-        bytes += noise.len() as u64;
-        chip.board().push_uart_input(&noise);
-        let pin = spec.inputs[rng.below(spec.inputs.len() as u64) as usize];
-        chip.board()
-            .set_pin(pin, rng.below(2) == 0)
-            .expect("an input pin");
-        let ch = rng.below(u64::from(spec.adc_channels)) as u8;
-        chip.board()
-            .set_adc_voltage(ch, rng.unit() * 5.0)
-            .expect("an ADC channel");
-        let end = chip.cycles() + noise.len() as u64 * spec.byte_cycles;
+        let (sent, end) = disturb(chip, spec, &mut rng);
+        bytes += sent;
         chip.run_until(end);
         reference.run_until(end);
         edges.clear();
